@@ -1,0 +1,21 @@
+# Debian 12 packages (scripts/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+find_package(TBB REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The narrow OpenCV packages ship no CMake config: find headers and libraries by hand.
+find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(component core imgproc imgcodecs)
+  find_library(OpenCV_${component}_LIBRARY opencv_${component} REQUIRED)
+  add_library(opencv::${component} UNKNOWN IMPORTED)
+  set_target_properties(opencv::${component} PROPERTIES
+    IMPORTED_LOCATION ${OpenCV_${component}_LIBRARY}
+    INTERFACE_INCLUDE_DIRECTORIES ${OpenCV_INCLUDE_DIR})
+endforeach()

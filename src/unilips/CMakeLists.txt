@@ -1,0 +1,5 @@
+# Dependencies point one way: core <- eval, io <- sim <- apps.
+add_subdirectory(core)
+add_subdirectory(eval)
+add_subdirectory(io)
+add_subdirectory(sim)

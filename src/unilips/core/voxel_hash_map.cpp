@@ -1,0 +1,67 @@
+#include "unilips/core/voxel_hash_map.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace unilips::core {
+
+Voxel VoxelHashMap::voxelOf(const Eigen::Vector3f& p) const {
+  return Voxel(static_cast<int>(std::floor(p.x() / voxel_size_m_)),
+               static_cast<int>(std::floor(p.y() / voxel_size_m_)),
+               static_cast<int>(std::floor(p.z() / voxel_size_m_)));
+}
+
+void VoxelHashMap::add(const Eigen::Vector3f& p) {
+  auto& bucket = map_[voxelOf(p)];
+  if (bucket.size() < max_points_) bucket.push_back(p);
+}
+
+void VoxelHashMap::add(const std::vector<Eigen::Vector3f>& points) {
+  for (const auto& p : points) add(p);
+}
+
+void VoxelHashMap::removeFarFrom(const Eigen::Vector3f& origin, double max_distance_m) {
+  const double max_sq = max_distance_m * max_distance_m;
+  for (auto it = map_.begin(); it != map_.end();) {
+    if ((it->second.front() - origin).squaredNorm() > max_sq)
+      it = map_.erase(it);
+    else
+      ++it;
+  }
+}
+
+std::vector<Eigen::Vector3f> VoxelHashMap::points() const {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(map_.size() * max_points_ / 2);
+  for (const auto& [voxel, bucket] : map_) out.insert(out.end(), bucket.begin(), bucket.end());
+  return out;
+}
+
+const std::vector<Eigen::Vector3f>* VoxelHashMap::pointsIn(const Voxel& v) const {
+  const auto it = map_.find(v);
+  return it == map_.end() ? nullptr : &it->second;
+}
+
+bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
+                           double& distance_m) const {
+  const Voxel c = voxelOf(q);
+  float best = std::numeric_limits<float>::max();
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto* bucket = pointsIn(c + Voxel(dx, dy, dz));
+        if (!bucket) continue;
+        for (const auto& p : *bucket) {
+          const float d = (p - q).squaredNorm();
+          if (d < best) {
+            best = d;
+            out = p;
+          }
+        }
+      }
+  if (best == std::numeric_limits<float>::max()) return false;
+  distance_m = std::sqrt(best);
+  return true;
+}
+
+}  // namespace unilips::core

@@ -1,0 +1,48 @@
+#pragma once
+// Sparse voxel grid: points bucketed by integer voxel coordinates, at most
+// max_points_per_voxel kept per voxel (first come, first kept).
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace unilips::core {
+
+using Voxel = Eigen::Vector3i;
+
+struct VoxelHash {
+  std::size_t operator()(const Voxel& v) const {
+    // Spatial hash of Teschner et al. (2003).
+    const auto x = static_cast<uint32_t>(v.x()), y = static_cast<uint32_t>(v.y()),
+               z = static_cast<uint32_t>(v.z());
+    return static_cast<std::size_t>((x * 73856093u) ^ (y * 19349669u) ^ (z * 83492791u));
+  }
+};
+
+class VoxelHashMap {
+ public:
+  explicit VoxelHashMap(double voxel_size_m, std::size_t max_points_per_voxel = 20)
+      : voxel_size_m_(voxel_size_m), max_points_(max_points_per_voxel) {}
+
+  Voxel voxelOf(const Eigen::Vector3f& p) const;
+  void add(const std::vector<Eigen::Vector3f>& points);
+  void add(const Eigen::Vector3f& p);
+  void clear() { map_.clear(); }
+  // Drops voxels whose first point is farther than max_distance_m from origin.
+  void removeFarFrom(const Eigen::Vector3f& origin, double max_distance_m);
+
+  std::size_t numVoxels() const { return map_.size(); }
+  std::vector<Eigen::Vector3f> points() const;
+  const std::vector<Eigen::Vector3f>* pointsIn(const Voxel& v) const;
+  // Nearest stored point within the 27 voxels around q; returns false when none.
+  bool nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out, double& distance_m) const;
+  double voxelSize() const { return voxel_size_m_; }
+
+ private:
+  double voxel_size_m_;
+  std::size_t max_points_;
+  std::unordered_map<Voxel, std::vector<Eigen::Vector3f>, VoxelHash> map_;
+};
+
+}  // namespace unilips::core

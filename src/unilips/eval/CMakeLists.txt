@@ -1,0 +1,1 @@
+# eval module: sources added with the module.

@@ -1,0 +1,1 @@
+# io module: sources added with the module.

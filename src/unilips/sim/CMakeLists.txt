@@ -1,0 +1,1 @@
+# sim module: sources added with the module.

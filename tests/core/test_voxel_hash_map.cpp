@@ -1,0 +1,29 @@
+#include <gtest/gtest.h>
+
+#include "unilips/core/voxel_hash_map.hpp"
+
+using namespace unilips::core;
+
+TEST(VoxelHashMap, BucketsAndCaps) {
+  VoxelHashMap map(1.0, 3);
+  EXPECT_EQ(map.voxelOf({-0.1f, 0.5f, 2.5f}), Voxel(-1, 0, 2));
+  for (int i = 0; i < 10; ++i) map.add(Eigen::Vector3f(0.1f * i / 10, 0.5f, 0.5f));
+  map.add(Eigen::Vector3f(5.5f, 0.5f, 0.5f));
+  EXPECT_EQ(map.numVoxels(), 2u);
+  EXPECT_EQ(map.points().size(), 4u);  // 3 kept in the first voxel + 1
+  ASSERT_NE(map.pointsIn(Voxel(0, 0, 0)), nullptr);
+  EXPECT_EQ(map.pointsIn(Voxel(0, 0, 0))->size(), 3u);
+}
+
+TEST(VoxelHashMap, NearestAndRemoval) {
+  VoxelHashMap map(0.5);
+  map.add(std::vector<Eigen::Vector3f>{{0, 0, 0}, {0.6f, 0, 0}, {10, 10, 10}});
+  Eigen::Vector3f p;
+  double d = 0;
+  ASSERT_TRUE(map.nearest({0.5f, 0.1f, 0}, p, d));
+  EXPECT_TRUE(p.isApprox(Eigen::Vector3f(0.6f, 0, 0)));
+  EXPECT_NEAR(d, std::sqrt(0.01 + 0.01), 1e-6);
+  EXPECT_FALSE(map.nearest({5, 5, 5}, p, d));  // nothing in the 27 voxels around
+  map.removeFarFrom({0, 0, 0}, 2.0);
+  EXPECT_EQ(map.numVoxels(), 2u);
+}

@@ -1,1 +1,1 @@
-# eval module: sources added with the module.
+unilips_module(eval SOURCES semantic.cpp DEPS unilips::core opencv::core)

@@ -1,1 +1,8 @@
-# io module: sources added with the module.
+# io module: readers and writers of logs and of the output folder (KITTI raw / odometry /
+# SemanticKITTI, PLY, PNG); every writer is atomic, every reader throws io::InputError.
+unilips_module(io
+  SOURCES atomic_file.cpp error.cpp image_png.cpp kitti_bin.cpp kitti_calib.cpp kitti_odometry.cpp
+          kitti_raw.cpp label_file.cpp oxts.cpp ply.cpp poses_file.cpp sequence.cpp text.cpp
+          timestamps.cpp
+  DEPS unilips::core opencv::core opencv::imgcodecs
+  PRIVATE_DEPS fmt::fmt spdlog::spdlog)

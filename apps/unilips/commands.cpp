@@ -1,0 +1,70 @@
+#include "commands.hpp"
+
+#include <fmt/format.h>
+
+#include <set>
+
+#include "progress.hpp"
+#include "unilips/core/labels.hpp"
+#include "unilips/io/error.hpp"
+#include "unilips/io/sequence.hpp"
+
+namespace unilips::app {
+namespace fs = std::filesystem;
+
+int runSimulate(const sim::SimConfig& config, const fs::path& out) {
+  ProgressBar bar("simulate");
+  const sim::SimSummary s =
+      sim::simulate(config, out, [&](int done, int total) { bar.update(done, total); });
+  fmt::print("wrote {}\n  {} frames over {:.1f} s, ego path {:.1f} m\n  {:.0f} points per scan"
+             "\n  world: {} static triangles, {} moving actors, {} parked vehicles\n"
+             "  took {:.1f} s ({:.1f} frames/s)\n",
+             out.string(), s.frames, s.duration_s, s.path_length_m, s.mean_points_per_scan,
+             s.static_triangles, s.moving_actors, s.parked_vehicles, s.seconds,
+             s.frames / std::max(s.seconds, 1e-9));
+  return 0;
+}
+
+int runInfo(const fs::path& dir) {
+  const auto seq = io::openSequence(dir);
+  const std::size_t n = seq->numFrames();
+  fmt::print("{}\n  format: {}\n  frames: {}", dir.string(), seq->format(), n);
+  if (n > 0)
+    fmt::print(" ({} .. {})\n  time span: {:.3f} s\n", seq->frameName(0), seq->frameName(n - 1),
+               seq->frameTime(n - 1) - seq->frameTime(0));
+  const core::PointCloud first = seq->scan(0);
+  fmt::print("  lidar: {} points in the first scan, per-point time {}\n", first.size(),
+             first.hasTime() ? "from the azimuth and sweep times" : "unknown");
+  for (const auto& c : seq->cameras())
+    fmt::print("  camera {}: {}x{}, fx {:.1f}\n", c.name, c.width, c.height, c.P(0, 0));
+  const auto& imu = seq->imu();
+  if (!imu.empty())
+    fmt::print("  imu: {} samples, {:.1f} Hz\n", imu.size(),
+               imu.size() > 1 ? (imu.size() - 1) / (imu.back().t - imu.front().t) : 0.0);
+  if (const auto poses = seq->referencePoses()) {
+    double length = 0;
+    for (std::size_t i = 1; i < poses->size(); ++i)
+      length += ((*poses)[i].translation() - (*poses)[i - 1].translation()).norm();
+    fmt::print("  reference trajectory: {} poses, {:.1f} m\n", poses->size(), length);
+  }
+  std::vector<std::string> truth;
+  if (seq->labels(0)) truth.push_back("per-point labels");
+  for (const char* sub : {"gt/poses.txt", "gt/boxes", "gt/depth_image_02", "gt/label_image_02",
+                          "seg2d/image_02"})
+    if (fs::exists(dir / sub)) truth.push_back(sub);
+  fmt::print("  ground truth: {}\n", truth.empty() ? "none" : fmt::format("{}", fmt::join(truth, ", ")));
+  return 0;
+}
+
+int runDemo(const fs::path& out, int frames) {
+  sim::SimConfig config;
+  config.frames = frames;
+  config.overwrite = true;
+  const fs::path drive = out / "sim";
+  fmt::print("unilips demo: simulating the default urban scene ({} frames) into {}\n", frames,
+             drive.string());
+  runSimulate(config, drive);
+  return runInfo(drive);
+}
+
+}  // namespace unilips::app

@@ -1,0 +1,20 @@
+#pragma once
+// Atomic file writes: the bytes go to "<path>.tmp.<pid>" in the same folder, which is then
+// renamed over <path>. A reader never sees a half-written file under the final name, and a
+// failed write leaves nothing behind. Parent folders are created. No fsync: we guard against
+// crashes of our process, not of the machine.
+#include <cstddef>
+#include <filesystem>
+#include <string_view>
+
+namespace unilips::io {
+
+// Throws std::runtime_error naming <path> when the folder cannot be created or the write or
+// rename fails; the temporary file is removed first.
+void writeFileAtomic(const std::filesystem::path& path, const void* data, std::size_t bytes);
+void writeTextAtomic(const std::filesystem::path& path, std::string_view text);
+
+// Reads a whole file into memory; throws InputError ("cannot open") when it cannot be read.
+std::string readFileBytes(const std::filesystem::path& path);
+
+}  // namespace unilips::io

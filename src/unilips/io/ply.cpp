@@ -1,0 +1,125 @@
+#include "unilips/io/ply.hpp"
+
+#include <bit>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "unilips/io/atomic_file.hpp"
+#include "unilips/io/error.hpp"
+
+namespace unilips::io {
+namespace fs = std::filesystem;
+static_assert(std::endian::native == std::endian::little, "PLY output is little-endian");
+
+const PlyField* PlyData::field(const std::string& name) const {
+  for (const PlyField& f : fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+void writePly(const fs::path& path, const std::vector<Eigen::Vector3f>& xyz,
+              const std::vector<PlyField>& fields) {
+  const std::size_t n = xyz.size();
+  std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                       std::to_string(n) +
+                       "\nproperty float x\nproperty float y\nproperty float z\n";
+  for (const PlyField& f : fields) {
+    const auto bad = [&](const std::string& why) {
+      throw std::invalid_argument(path.string() + ": PLY field \"" + f.name + "\" " + why);
+    };
+    if (f.name.empty() || f.name.find_first_of(" \t\r\n") != std::string::npos) bad("bad name");
+    if (!f.f32.empty() && !f.u32.empty()) bad("has both float and uint values");
+    if (f.size() != n) {
+      bad("has " + std::to_string(f.size()) + " values for " + std::to_string(n) + " points");
+    }
+    header += std::string("property ") + (f.isFloat() ? "float " : "uint ") + f.name + "\n";
+  }
+  header += "end_header\n";
+  const std::size_t stride = 4 * (3 + fields.size());
+  std::string bytes = header;
+  bytes.resize(header.size() + n * stride);
+  char* dst = bytes.data() + header.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::memcpy(dst, xyz[i].data(), 12);
+    dst += 12;
+    for (const PlyField& f : fields) {
+      std::memcpy(dst, f.isFloat() ? static_cast<const void*>(&f.f32[i]) : &f.u32[i], 4);
+      dst += 4;
+    }
+  }
+  writeFileAtomic(path, bytes.data(), bytes.size());
+}
+
+PlyData readPly(const fs::path& path) {
+  const std::string bytes = readFileBytes(path);
+  const std::size_t end = bytes.find("end_header\n");
+  if (bytes.rfind("ply\n", 0) != 0 || end == std::string::npos) {
+    throw InputError(path, "not a PLY file (no \"ply\" magic or no end_header)");
+  }
+  std::istringstream header(bytes.substr(0, end));
+  std::string line;
+  std::size_t n = 0;
+  bool has_vertex = false;
+  std::vector<std::pair<std::string, bool>> props;  // name, is_float
+  while (std::getline(header, line)) {
+    std::istringstream words(line);
+    std::string key, a, b;
+    words >> key >> a >> b;
+    if (key == "ply" || key == "comment" || key.empty()) continue;
+    if (key == "format") {
+      if (a != "binary_little_endian") throw InputError(path, "unsupported PLY format " + a);
+    } else if (key == "element") {
+      if (a != "vertex" || has_vertex) throw InputError(path, "unsupported PLY element " + a);
+      has_vertex = true;
+      try {
+        n = std::stoull(b);
+      } catch (const std::exception&) {
+        throw InputError(path, "bad PLY vertex count \"" + b + "\"");
+      }
+    } else if (key == "property") {
+      const bool is_float = a == "float" || a == "float32";
+      if (!is_float && a != "uint" && a != "uint32") {
+        throw InputError(path, "unsupported PLY property type " + a);
+      }
+      props.emplace_back(b, is_float);
+    } else {
+      throw InputError(path, "unsupported PLY header line \"" + line + "\"");
+    }
+  }
+  if (props.size() < 3 || props[0] != std::pair<std::string, bool>("x", true) ||
+      props[1] != std::pair<std::string, bool>("y", true) ||
+      props[2] != std::pair<std::string, bool>("z", true)) {
+    throw InputError(path, "PLY vertex must start with float x, y, z");
+  }
+  const std::size_t stride = 4 * props.size();
+  const std::size_t data_start = end + std::strlen("end_header\n");
+  if (bytes.size() - data_start != n * stride) {
+    throw InputError(path, "truncated: " + std::to_string(bytes.size() - data_start) +
+                               " data bytes, expected " + std::to_string(n * stride));
+  }
+  PlyData out;
+  out.xyz.resize(n);
+  for (std::size_t k = 3; k < props.size(); ++k) {
+    PlyField f{props[k].first, {}, {}};
+    if (props[k].second) {
+      f.f32.resize(n);
+    } else {
+      f.u32.resize(n);
+    }
+    out.fields.push_back(std::move(f));
+  }
+  const char* src = bytes.data() + data_start;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::memcpy(out.xyz[i].data(), src, 12);
+    src += 12;
+    for (PlyField& f : out.fields) {
+      std::memcpy(f.isFloat() ? static_cast<void*>(&f.f32[i]) : &f.u32[i], src, 4);
+      src += 4;
+    }
+  }
+  return out;
+}
+
+}  // namespace unilips::io

@@ -29,6 +29,8 @@ TEST(Labels, MovableAndMovingSets) {
   EXPECT_EQ(toMoving(label::kBicyclist), label::kMovingBicyclist);
   EXPECT_EQ(toMoving(label::kRoad), label::kRoad);
   for (uint16_t id : knownLabels()) {
-    if (isMoving(id) && id != label::kMoving) EXPECT_EQ(toMoving(toStatic(id)), id);
+    if (isMoving(id) && id != label::kMoving) {
+      EXPECT_EQ(toMoving(toStatic(id)), id);
+    }
   }
 }

@@ -1,1 +1,4 @@
-
+unilips_test(test_sim
+  SOURCES test_path.cpp test_lidar_truth.cpp test_camera_truth.cpp test_imu.cpp test_realism.cpp
+          test_simulate_files.cpp test_segmenter.cpp
+  DEPS unilips::sim unilips::io unilips::eval opencv::imgproc)

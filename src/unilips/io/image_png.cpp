@@ -30,8 +30,7 @@ void encodePng(const fs::path& path, const cv::Mat& image) {
 
 cv::Mat decode(const fs::path& path, int flags) {
   const std::string bytes = readFileBytes(path);
-  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
-                       const_cast<char*>(bytes.data()));
+  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
   cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(buffer, flags);
   if (image.empty()) throw InputError(path, "cannot decode image");
   return image;
@@ -40,8 +39,8 @@ cv::Mat decode(const fs::path& path, int flags) {
 cv::Mat decode16(const fs::path& path) {
   cv::Mat image = decode(path, cv::IMREAD_UNCHANGED);
   if (image.type() != CV_16UC1) {
-    throw InputError(path, "not a 16-bit single-channel PNG (OpenCV type " +
-                               std::to_string(image.type()) + ")");
+    throw InputError(
+        path, "not a 16-bit single-channel PNG (OpenCV type " + std::to_string(image.type()) + ")");
   }
   return image;
 }
@@ -78,7 +77,9 @@ void writeLabelPng(const fs::path& path, const cv::Mat& labels) {
   encodePng(path, labels);
 }
 
-cv::Mat readLabelPng(const fs::path& path) { return decode16(path); }
+cv::Mat readLabelPng(const fs::path& path) {
+  return decode16(path);
+}
 
 void writeRgbPng(const fs::path& path, const cv::Mat& bgr) {
   if (bgr.empty() || (bgr.type() != CV_8UC3 && bgr.type() != CV_8UC1)) {
@@ -87,6 +88,8 @@ void writeRgbPng(const fs::path& path, const cv::Mat& bgr) {
   encodePng(path, bgr);
 }
 
-cv::Mat readColorImage(const fs::path& path) { return decode(path, cv::IMREAD_COLOR); }
+cv::Mat readColorImage(const fs::path& path) {
+  return decode(path, cv::IMREAD_COLOR);
+}
 
 }  // namespace unilips::io

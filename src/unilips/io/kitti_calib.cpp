@@ -51,8 +51,8 @@ Eigen::Isometry3d isometryFromRT(const CalibFile& f, const std::string& r_key,
 std::vector<double> CalibFile::get(const std::string& key, std::size_t expected_count) const {
   const auto it = numbers.find(key);
   if (it == numbers.end()) {
-    throw InputError(path, text.count(key) ? "key " + key + " is not numeric"
-                                           : "missing key " + key);
+    throw InputError(path,
+                     text.count(key) ? "key " + key + " is not numeric" : "missing key " + key);
   }
   if (it->second.size() != expected_count) {
     throw InputError(path, "key " + key + " has " + std::to_string(it->second.size()) +
@@ -115,8 +115,7 @@ Eigen::Isometry3d kittiOdometryTcamLidar(const CalibFile& calib_txt) {
   return T;
 }
 
-std::vector<core::Camera> kittiOdometryCameras(const CalibFile& calib_txt, int width,
-                                               int height) {
+std::vector<core::Camera> kittiOdometryCameras(const CalibFile& calib_txt, int width, int height) {
   const Eigen::Isometry3d T_cam_lidar = kittiOdometryTcamLidar(calib_txt);
   std::vector<core::Camera> cams;
   for (int i = 0; i < 4; ++i) {

@@ -52,8 +52,8 @@ KittiOdometrySequence::KittiOdometrySequence(const fs::path& seq_dir) : root_(se
   if (!fs::exists(poses_file, ec)) return;
   const std::vector<Eigen::Isometry3d> P = readKittiPoses(poses_file);
   if (P.size() != scans_.size()) {
-    throw InputError(poses_file, "has " + std::to_string(P.size()) +
-                                     " poses but velodyne has " + n_scans + " scans");
+    throw InputError(poses_file, "has " + std::to_string(P.size()) + " poses but velodyne has " +
+                                     n_scans + " scans");
   }
   // poses.txt holds T_cam0_0_cam0_i; in the LiDAR frame T_lidar0_lidari = inv(Tr) inv(P0) Pi Tr.
   const Eigen::Isometry3d T_lidar_cam = T_cam0_lidar_.inverse();

@@ -41,8 +41,8 @@ Eigen::Isometry3d poseAt(const std::vector<double>& times,
       t > times.back() + max_extrapolation_s) {
     if (times.size() == 1 && std::abs(t - times.front()) <= 1e-9) return poses.front();
     throw InputError(file, "frame time " + std::to_string(t) + " s lies outside the OXTS range " +
-                               std::to_string(times.front()) + ".." +
-                               std::to_string(times.back()) + " s");
+                               std::to_string(times.front()) + ".." + std::to_string(times.back()) +
+                               " s");
   }
   const auto it = std::upper_bound(times.begin(), times.end(), t);
   std::size_t k = static_cast<std::size_t>(it - times.begin());
@@ -58,8 +58,8 @@ fs::path findCalibFile(const fs::path& dir, const std::string& name) {
   std::error_code ec;
   if (fs::is_regular_file(dir / name, ec)) return dir / name;
   if (fs::is_regular_file(dir.parent_path() / name, ec)) return dir.parent_path() / name;
-  throw InputError(dir / name, "missing calibration file (also looked in " +
-                                   dir.parent_path().string() + ")");
+  throw InputError(dir / name,
+                   "missing calibration file (also looked in " + dir.parent_path().string() + ")");
 }
 
 KittiRawSequence::KittiRawSequence(const fs::path& drive_dir) : root_(drive_dir) {
@@ -70,7 +70,8 @@ KittiRawSequence::KittiRawSequence(const fs::path& drive_dir) : root_(drive_dir)
   if (scans_.empty()) throw InputError(velo / "data", "no .bin scans");
   times_ = readFrameTimes(velo / "timestamps.txt", scans_.size());
   std::error_code ec;
-  if (fs::exists(velo / "timestamps_start.txt", ec) || fs::exists(velo / "timestamps_end.txt", ec)) {
+  if (fs::exists(velo / "timestamps_start.txt", ec) ||
+      fs::exists(velo / "timestamps_end.txt", ec)) {
     sweep_start_ = readFrameTimes(velo / "timestamps_start.txt", scans_.size());
     sweep_end_ = readFrameTimes(velo / "timestamps_end.txt", scans_.size());
     for (std::size_t i = 0; i < scans_.size(); ++i) {
@@ -104,9 +105,9 @@ KittiRawSequence::KittiRawSequence(const fs::path& drive_dir) : root_(drive_dir)
   const std::vector<fs::path> files = sortedFiles(oxts_dir / "data", ".txt");
   oxts_times_ = readTimestamps(oxts_dir / "timestamps.txt");
   if (oxts_times_.size() != files.size()) {
-    throw InputError(oxts_dir / "timestamps.txt",
-                     "has " + std::to_string(oxts_times_.size()) + " timestamps but oxts/data has " +
-                         std::to_string(files.size()) + " records");
+    throw InputError(oxts_dir / "timestamps.txt", "has " + std::to_string(oxts_times_.size()) +
+                                                      " timestamps but oxts/data has " +
+                                                      std::to_string(files.size()) + " records");
   }
   if (files.empty()) return;
   oxts_.reserve(files.size());

@@ -11,8 +11,8 @@ namespace unilips::io {
 std::vector<uint32_t> readLabels(const std::filesystem::path& path, std::size_t expected_points) {
   const std::string bytes = readFileBytes(path);
   if (bytes.size() % sizeof(uint32_t) != 0) {
-    throw InputError(path, "truncated: " + std::to_string(bytes.size()) +
-                               " bytes is not a multiple of 4");
+    throw InputError(
+        path, "truncated: " + std::to_string(bytes.size()) + " bytes is not a multiple of 4");
   }
   const std::size_t n = bytes.size() / sizeof(uint32_t);
   if (n != expected_points) {

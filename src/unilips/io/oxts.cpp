@@ -19,9 +19,10 @@ constexpr double kEarthRadius_m = 6378137.0;
 // The 25 floating-point fields in file order; the 5 integer fields follow.
 template <typename Rec, typename F>
 void forEachDouble(Rec& r, F f) {
-  for (auto* p : {&r.lat, &r.lon, &r.alt, &r.roll, &r.pitch, &r.yaw, &r.vn, &r.ve, &r.vf, &r.vl,
-                  &r.vu, &r.ax, &r.ay, &r.az, &r.af, &r.al, &r.au, &r.wx, &r.wy, &r.wz, &r.wf,
-                  &r.wl, &r.wu, &r.pos_accuracy, &r.vel_accuracy}) {
+  for (auto* p :
+       {&r.lat, &r.lon, &r.alt, &r.roll, &r.pitch, &r.yaw,          &r.vn,          &r.ve, &r.vf,
+        &r.vl,  &r.vu,  &r.ax,  &r.ay,   &r.az,    &r.af,           &r.al,          &r.au, &r.wx,
+        &r.wy,  &r.wz,  &r.wf,  &r.wl,   &r.wu,    &r.pos_accuracy, &r.vel_accuracy}) {
     f(*p);
   }
 }
@@ -65,10 +66,10 @@ std::vector<Eigen::Isometry3d> oxtsPoses(const std::vector<OxtsRecord>& records)
   const double scale = std::cos(records.front().lat * kDeg);
   poses.reserve(records.size());
   for (const OxtsRecord& r : records) {
-    const Eigen::Vector3d t(scale * kEarthRadius_m * r.lon * kDeg,
-                            scale * kEarthRadius_m *
-                                std::log(std::tan((90.0 + r.lat) * std::numbers::pi / 360.0)),
-                            r.alt);
+    const Eigen::Vector3d t(
+        scale * kEarthRadius_m * r.lon * kDeg,
+        scale * kEarthRadius_m * std::log(std::tan((90.0 + r.lat) * std::numbers::pi / 360.0)),
+        r.alt);
     poses.push_back(core::fromRollPitchYaw(r.roll, r.pitch, r.yaw, t));
   }
   return poses;

@@ -14,14 +14,14 @@
 namespace unilips::io {
 
 struct OxtsRecord {
-  double lat = 0, lon = 0;  // deg
-  double alt = 0;           // m
-  double roll = 0;          // rad, 0 = level, positive = left side up
-  double pitch = 0;         // rad, 0 = level, positive = front down
-  double yaw = 0;           // rad, 0 = east, positive = counter-clockwise
-  double vn = 0, ve = 0;    // m/s, north, east
-  double vf = 0, vl = 0;    // m/s, forward, leftward (parallel to the earth's surface)
-  double vu = 0;            // m/s, upward
+  double lat = 0, lon = 0;        // deg
+  double alt = 0;                 // m
+  double roll = 0;                // rad, 0 = level, positive = left side up
+  double pitch = 0;               // rad, 0 = level, positive = front down
+  double yaw = 0;                 // rad, 0 = east, positive = counter-clockwise
+  double vn = 0, ve = 0;          // m/s, north, east
+  double vf = 0, vl = 0;          // m/s, forward, leftward (parallel to the earth's surface)
+  double vu = 0;                  // m/s, upward
   double ax = 0, ay = 0, az = 0;  // m/s^2, vehicle front, left, top (gravity included)
   double af = 0, al = 0, au = 0;  // m/s^2, forward, leftward, upward
   double wx = 0, wy = 0, wz = 0;  // rad/s, about vehicle x, y, z

@@ -22,8 +22,7 @@ const PlyField* PlyData::field(const std::string& name) const {
 void writePly(const fs::path& path, const std::vector<Eigen::Vector3f>& xyz,
               const std::vector<PlyField>& fields) {
   const std::size_t n = xyz.size();
-  std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
-                       std::to_string(n) +
+  std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) +
                        "\nproperty float x\nproperty float y\nproperty float z\n";
   for (const PlyField& f : fields) {
     const auto bad = [&](const std::string& why) {

@@ -11,17 +11,17 @@
 namespace unilips::io {
 
 struct PlyField {
-  std::string name;            // property name, no spaces
-  std::vector<float> f32;      // filled for float fields
-  std::vector<uint32_t> u32;   // filled for uint fields (exactly one of the two is non-empty;
-                               // with zero points both are empty and the field reads as uint)
+  std::string name;           // property name, no spaces
+  std::vector<float> f32;     // filled for float fields
+  std::vector<uint32_t> u32;  // filled for uint fields (exactly one of the two is non-empty;
+                              // with zero points both are empty and the field reads as uint)
   bool isFloat() const { return !f32.empty(); }
   std::size_t size() const { return isFloat() ? f32.size() : u32.size(); }
 };
 
 struct PlyData {
-  std::vector<Eigen::Vector3f> xyz;  // metres
-  std::vector<PlyField> fields;      // in file order
+  std::vector<Eigen::Vector3f> xyz;                      // metres
+  std::vector<PlyField> fields;                          // in file order
   const PlyField* field(const std::string& name) const;  // nullptr when absent
 };
 

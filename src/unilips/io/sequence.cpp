@@ -24,13 +24,14 @@ std::unique_ptr<Sequence> openSequence(const fs::path& dir) {
 }
 
 void sweepPointTimes(core::PointCloud& cloud, double duration_s) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  const double d = std::max(0.0, duration_s);
+  // Float math: atan2f's ~1e-7 rad error is ~2e-9 s of a 0.1 s sweep, and it is 2x faster.
+  constexpr float kPi = std::numbers::pi_v<float>;
+  const float d = static_cast<float>(std::max(0.0, duration_s));
+  const float scale = d / (2.0f * kPi);
   cloud.time_s.resize(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.xyz[i];
-    const double t = (std::numbers::pi - std::atan2(double(p.y()), double(p.x()))) / kTwoPi * d;
-    cloud.time_s[i] = static_cast<float>(std::clamp(t, 0.0, d));
+    cloud.time_s[i] = std::clamp((kPi - std::atan2(p.y(), p.x())) * scale, 0.0f, d);
   }
 }
 

@@ -55,8 +55,8 @@ std::vector<double> readLines(const fs::path& path, const char* what, Parse pars
     if (isBlank(line)) continue;
     double t = 0;
     if (!parse(line, t)) {
-      throw InputError(path, "line " + std::to_string(line_no) + ": malformed " + what + " \"" +
-                                 line + "\"");
+      throw InputError(
+          path, "line " + std::to_string(line_no) + ": malformed " + what + " \"" + line + "\"");
     }
     if (!times.empty() && t < times.back()) {
       throw InputError(path, "timestamp at line " + std::to_string(line_no) + " goes backwards");

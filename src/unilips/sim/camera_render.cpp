@@ -8,6 +8,20 @@
 #include "unilips/sim/random.hpp"
 
 namespace unilips::sim {
+namespace {
+
+constexpr uint8_t kCarPaintMaterial = 10;
+
+// Vehicles come in the usual paint colours, one per instance.
+Eigen::Vector3f carPaint(uint16_t instance) {
+  static const Eigen::Vector3f kPalette[] = {{0.85f, 0.85f, 0.85f}, {0.1f, 0.1f, 0.1f},
+                                             {0.5f, 0.5f, 0.52f},  {0.6f, 0.08f, 0.08f},
+                                             {0.1f, 0.2f, 0.5f},   {0.75f, 0.75f, 0.78f},
+                                             {0.2f, 0.35f, 0.2f},  {0.8f, 0.7f, 0.3f}};
+  return kPalette[mix64(instance) % 8];
+}
+
+}  // namespace
 
 CameraImages renderCamera(const RayCaster& caster, const core::Camera& camera,
                           const Eigen::Isometry3d& T_world_cam, float max_depth_m) {
@@ -25,7 +39,7 @@ CameraImages renderCamera(const RayCaster& caster, const core::Camera& camera,
     auto* rgb = img.rgb.ptr<cv::Vec3b>(v);
     for (int u = 0; u < camera.width; ++u) {
       const Eigen::Vector3f dir = (R * camera.rayThrough(u + 0.5, v + 0.5)).cast<float>();
-      const auto hit = caster.cast(origin, dir, 0.1f, max_depth_m * 1.5f);
+      const auto hit = caster.cast(origin, dir, 0.1f, max_depth_m);
       if (!hit) {  // sky: light blue, brighter towards the horizon
         const float k = std::clamp(static_cast<float>(v) / camera.height, 0.f, 1.f);
         rgb[u] = cv::Vec3b(static_cast<uint8_t>(235 - 40 * (1 - k)), static_cast<uint8_t>(205 - 30 * (1 - k)),
@@ -34,8 +48,9 @@ CameraImages renderCamera(const RayCaster& caster, const core::Camera& camera,
       }
       const Eigen::Vector3d p_world = (origin + dir * hit->range_m).cast<double>();
       const double depth = (T_cam_world * p_world).z() + d_third;
-      if (depth > max_depth_m) continue;
       const Material& mat = materials()[hit->tag.material];
+      Eigen::Vector3f albedo = mat.rgb;
+      if (hit->tag.material == kCarPaintMaterial) albedo = carPaint(hit->tag.instance);
       // Per-surface tint so neighbouring objects of one class stay distinguishable.
       CounterRng tint(hit->tag.instance, hit->tag.label, 7);
       const float shade = 0.35f + 0.65f * std::max(0.f, hit->normal.dot(sun));
@@ -43,7 +58,7 @@ CameraImages renderCamera(const RayCaster& caster, const core::Camera& camera,
       auto channel = [&](float a) {
         return static_cast<uint8_t>(std::clamp(255.f * a * shade * j, 0.f, 255.f));
       };
-      rgb[u] = cv::Vec3b(channel(mat.rgb.z()), channel(mat.rgb.y()), channel(mat.rgb.x()));
+      rgb[u] = cv::Vec3b(channel(albedo.z()), channel(albedo.y()), channel(albedo.x()));
       img.labels.at<uint16_t>(v, u) = hit->tag.label;
       img.instances.at<uint16_t>(v, u) = hit->tag.instance;
       img.depth.at<float>(v, u) = static_cast<float>(depth);

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "unilips/core/labels.hpp"
+#include "unilips/core/se3.hpp"
+#include "unilips/sim/random.hpp"
 
 namespace unilips::sim {
 
@@ -67,6 +69,18 @@ core::Camera rigCamera() {
   c.T_cam_lidar.linear() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
   c.T_cam_lidar.translation() << 0.0, -0.076, -0.272;
   return c;
+}
+
+core::Camera perturbedCamera(const core::Camera& nominal, uint64_t seed, double error_deg,
+                             double error_m) {
+  CounterRng rng(seed, 0xCA, 0);
+  const Eigen::Vector3d rot(rng.normal(), rng.normal(), rng.normal());
+  const Eigen::Vector3d trans(rng.normal(), rng.normal(), rng.normal());
+  core::Vector6d xi;
+  xi << trans.normalized() * error_m, rot.normalized() * error_deg * M_PI / 180;
+  core::Camera cam = nominal;
+  cam.T_cam_lidar = core::expSE3(xi) * nominal.T_cam_lidar;
+  return cam;
 }
 
 }  // namespace unilips::sim

@@ -32,5 +32,9 @@ std::string formatBoxes(const std::vector<GtBox>& boxes);
 // The rig: T_velo_imu (IMU -> LiDAR) and the nominal left colour camera (KITTI-like values).
 Eigen::Isometry3d rigTveloImu();
 core::Camera rigCamera();
+// The camera the simulator renders with: the written calibration perturbed by a seeded rotation
+// of error_deg and translation of error_m (real rigs are never calibrated exactly).
+core::Camera perturbedCamera(const core::Camera& nominal, uint64_t seed, double error_deg,
+                             double error_m);
 
 }  // namespace unilips::sim

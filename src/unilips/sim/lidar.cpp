@@ -23,6 +23,25 @@ struct ColumnPoints {
   std::vector<uint32_t> labels;
 };
 
+// True when the ray from the sensor origin along d (unit) meets one of the boxes (slab test).
+bool hitsEgoBody(const std::vector<Eigen::AlignedBox3f>& boxes, const Eigen::Vector3f& d) {
+  for (const auto& b : boxes) {
+    float t0 = 0, t1 = 1e9f;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(d[k]) < 1e-9f) {
+        if (b.min()[k] > 0 || b.max()[k] < 0) t1 = -1;
+        continue;
+      }
+      float a = b.min()[k] / d[k], c = b.max()[k] / d[k];
+      if (a > c) std::swap(a, c);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, c);
+    }
+    if (t0 <= t1) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 LidarConfig lidarPreset(const std::string& name) {
@@ -33,6 +52,9 @@ LidarConfig lidarPreset(const std::string& name) {
     c.elevations_deg = linspace(2.0f, -8.33f, 32);
     const auto lower = linspace(-8.83f, -24.9f, 32);
     c.elevations_deg.insert(c.elevations_deg.end(), lower.begin(), lower.end());
+    // KITTI's sensor sits 0.3 m above the roof of a 4.8 m x 1.8 m car.
+    c.ego_body = {Eigen::AlignedBox3f(Eigen::Vector3f(-0.7f, -0.7f, -1.73f), Eigen::Vector3f(0.5f, 0.7f, -0.32f)),
+                  Eigen::AlignedBox3f(Eigen::Vector3f(-2.9f, -0.92f, -1.73f), Eigen::Vector3f(1.9f, 0.92f, -0.88f))};
   } else if (name == "longrange") {
     // 128 beams, dense near the horizon (0.1 deg over -4..+4) where far targets are.
     c.elevations_deg = linspace(15.f, 4.1f, 20);
@@ -81,6 +103,7 @@ Sweep simulateSweep(const World& world, RayCaster& caster, const LidarConfig& li
       for (int b = 0; b < beams; ++b) {
         CounterRng rng(seed, static_cast<uint64_t>(c), static_cast<uint64_t>(b));
         const Eigen::Vector3f d_lidar(cos_el[b] * ca, cos_el[b] * sa, sin_el[b]);
+        if (hitsEgoBody(lidar.ego_body, d_lidar)) continue;
         const Eigen::Vector3f d_world = T_world_lidar.linear() * d_lidar;
         const auto hit = caster.cast(T_world_lidar.translation(), d_world, lidar.min_range_m,
                                      lidar.max_range_m);

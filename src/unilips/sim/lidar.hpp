@@ -19,9 +19,12 @@ struct LidarConfig {
   float min_range_m = 0.9f;
   float max_range_m = 120.f;
   float range_noise_m = 0.02f;   // 1-sigma Gaussian range noise
-  float dropout = 0.02f;         // base probability that a return is lost
-  float far_dropout = 0.45f;     // extra loss at max range on dark surfaces (scaled by (r/max)^2)
+  float dropout = 0.005f;        // base probability that a return is lost
+  float far_dropout = 0.6f;      // extra loss at max range on dark surfaces (scaled by (r/max)^2)
   int time_slices = 360;         // actor poses are updated this many times per sweep
+  // The ego car's own body in the sensor frame (axis-aligned boxes, m): returns from it are
+  // dropped, as drivers do, leaving the blind ring around the car that real scans have.
+  std::vector<Eigen::AlignedBox3f> ego_body;
 };
 
 // "hdl64" (64 beams, -24.9..+2 deg, 120 m) or "longrange" (128 beams, -25..+15 deg, 250 m).

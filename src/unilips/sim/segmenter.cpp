@@ -34,20 +34,9 @@ bool isObject(uint16_t l) {
 
 // Large background classes that SAM splits into several masks.
 bool isStuff(uint16_t l) {
-  switch (l) {
-    case lbl::kRoad:
-    case lbl::kParking:
-    case lbl::kSidewalk:
-    case lbl::kOtherGround:
-    case lbl::kBuilding:
-    case lbl::kFence:
-    case lbl::kOtherStructure:
-    case lbl::kVegetation:
-    case lbl::kTerrain:
-      return true;
-    default:
-      return false;
-  }
+  return l == lbl::kRoad || l == lbl::kParking || l == lbl::kSidewalk || l == lbl::kOtherGround ||
+         l == lbl::kBuilding || l == lbl::kFence || l == lbl::kOtherStructure ||
+         l == lbl::kVegetation || l == lbl::kTerrain;
 }
 
 bool contains(const std::vector<uint16_t>& v, uint16_t l) {
@@ -68,7 +57,7 @@ struct PieceGrid {
     for (int x = 0; x < w; ++x) xs[x] = static_cast<float>(x);
   }
   // Cell per pixel of row y: each seed lowers the running minimum over its 3 cells (vectorises).
-  void row(int y, int16_t* arg) {
+  void row(int y, int32_t* arg) {
     const int w = static_cast<int>(xs.size());
     std::fill(best.begin(), best.end(), 1e30f);
     for (int gy = std::max(0, y / s - 1); gy <= std::min(gh - 1, y / s + 1); ++gy)
@@ -79,7 +68,7 @@ struct PieceGrid {
           const float d = (xs[x] - cx) * (xs[x] - cx) + dy2;
           const bool closer = d < best[x];
           best[x] = closer ? d : best[x];
-          arg[x] = closer ? static_cast<int16_t>(k) : arg[x];
+          arg[x] = closer ? k : arg[x];
         }
       }
   }
@@ -107,7 +96,7 @@ Regions findRegions(const cv::Mat& lab, const cv::Mat& inst, PieceGrid* pieces) 
     return a;
   };
   std::vector<uint64_t> key(w);
-  std::vector<int16_t> cell(w, 0);
+  std::vector<int32_t> cell(w, 0);
   size_t prev_begin = 0, prev_end = 0;  // runs of the row above
   for (int y = 0; y < h; ++y) {
     const uint16_t* L = lab.ptr<uint16_t>(y);

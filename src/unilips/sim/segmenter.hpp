@@ -111,8 +111,9 @@ struct SegmenterConfig {
 
 // gt_labels: CV_16UC1 SemanticKITTI ids (0 = sky/unknown); gt_instances: CV_16UC1 instance ids
 // (0 = none) of the same size, or empty (then regions are connected components per class).
-// Returns CV_16UC1 predicted ids, deterministic for (inputs, config, seed). Label 0 and unknown
-// ids are passed through (never confused), but bleeding, jitter and misses may cover them.
+// Returns CV_16UC1 predicted ids, deterministic for (inputs, config, seed); with strip_moving no
+// moving-* id is output. Label 0 regions are passed through (never confused nor missed), but
+// bleeding, jitter and blobs may cover their borders.
 // Throws std::invalid_argument on a wrong type or size.
 cv::Mat simulateSegmenter(const cv::Mat& gt_labels, const cv::Mat& gt_instances,
                           const SegmenterConfig& config, uint64_t seed);

@@ -28,19 +28,6 @@ constexpr double kEpoch = 1767268800.0;  // 2026-01-01 12:00:00 UTC: the log clo
 
 std::string frameName(int i) { return fmt::format("{:010d}", i); }
 
-// The camera the simulator renders with: the written calibration perturbed by a small, seeded
-// rotation and translation (real rigs are never calibrated exactly).
-core::Camera trueCamera(const core::Camera& nominal, const SimConfig& c) {
-  CounterRng rng(c.world.seed, 0xCA, 0);
-  Eigen::Vector3d rot(rng.normal(), rng.normal(), rng.normal());
-  Eigen::Vector3d trans(rng.normal(), rng.normal(), rng.normal());
-  core::Vector6d xi;
-  xi << trans.normalized() * c.calib_error_m, rot.normalized() * c.calib_error_deg * M_PI / 180;
-  core::Camera cam = nominal;
-  cam.T_cam_lidar = core::expSE3(xi) * nominal.T_cam_lidar;
-  return cam;
-}
-
 std::string simYaml(const SimConfig& c) {
   return fmt::format(
       "# unilips simulate: the configuration that produced this folder\n"
@@ -77,7 +64,8 @@ SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress
   const Eigen::Isometry3d T_velo_imu = rigTveloImu();
   const Eigen::Isometry3d T_body_lidar = T_velo_imu.inverse();
   const core::Camera camera = rigCamera();
-  const core::Camera camera_true = trueCamera(camera, config);
+  const core::Camera camera_true =
+      perturbedCamera(camera, config.world.seed, config.calib_error_deg, config.calib_error_m);
   const double period = 1.0 / lidar.rate_hz;
 
   SimSummary summary;

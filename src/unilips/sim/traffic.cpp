@@ -40,15 +40,6 @@ void fillLane(World& world, const Eigen::Vector2d& start, double heading, double
 void addUrbanTraffic(World& world, const WorldConfig& c, int lo_i, int hi_i, int lo_j, int hi_j,
                      InstanceCounter& ids, std::mt19937_64& rng) {
   const double B = c.block_m, d = c.traffic_density;
-  // Streets the ego drives on (cyclists keep off them: they ride in the ego's outer lane).
-  auto egoUses = [&](int axis, double fixed) {
-    for (double t = 0; t <= c.duration_s; t += 0.5) {
-      const PathPoint p = world.ego.path.at(world.ego.arcLength(t));
-      const double along = axis == 0 ? std::abs(std::cos(p.heading)) : std::abs(std::sin(p.heading));
-      if (along > 0.9 && std::abs((axis == 0 ? p.xy.y() : p.xy.x()) - fixed) < 9) return true;
-    }
-    return false;
-  };
   for (int axis = 0; axis < 2; ++axis) {
     const int lo = axis == 0 ? lo_j : lo_i, hi = axis == 0 ? hi_j : hi_i;
     const double a0 = (axis == 0 ? lo_i : lo_j) * B, a1 = (axis == 0 ? hi_i : hi_j) * B;
@@ -62,11 +53,11 @@ void addUrbanTraffic(World& world, const WorldConfig& c, int lo_i, int hi_i, int
         const Eigen::Vector2d right(along.y(), -along.x());
         const Eigen::Vector2d axis_start = axis == 0 ? Eigen::Vector2d(dir > 0 ? a0 : a1, fixed)
                                                      : Eigen::Vector2d(fixed, dir > 0 ? a0 : a1);
-        fillLane(world, axis_start + right * 1.75, heading, len, uni(rng, 6, 12), d * len / 70,
+        // Vehicles in the outer lane (the ego drives the inner one), cyclists at its edge.
+        fillLane(world, axis_start + right * 4.9, heading, len, uni(rng, 6, 12), d * len / 110,
                  12, 0, ids, rng);
-        if (!egoUses(axis, fixed))
-          fillLane(world, axis_start + right * 5.9, heading, len, uni(rng, 3.5, 6), d * len / 200,
-                   8, lbl::kBicyclist, ids, rng, 0.02);
+        fillLane(world, axis_start + right * 6.55, heading, len, uni(rng, 3.5, 6), d * len / 200,
+                 8, lbl::kBicyclist, ids, rng, 0.02);
         // Pedestrians on both sidewalks, in both directions, at their own pace.
         for (double side : {-1.0, 1.0}) {
           const int n = static_cast<int>(d * len / 45 + uni(rng, 0, 1));

@@ -15,7 +15,8 @@ namespace {
 
 constexpr float kLaneW = 3.5f, kRoadHalf = 7.f, kParkHalf = 9.5f, kWalkHalf = 13.f,
                 kCurbH = 0.15f;
-constexpr double kEgoLane = 5.25;  // the ego drives in the outer lane; traffic uses the inner
+constexpr double kEgoLane = 5.25;
+constexpr float kParkedShare = 0.45f;  // occupied parking slots  // the ego drives in the outer lane; traffic uses the inner
 
 SurfaceTag tagOf(uint16_t label, uint16_t instance = 0) {
   return {label, instance, materialFor(label)};
@@ -96,7 +97,7 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
               tagOf(lbl::kLaneMarking));
     // Parked cars along the parking lane, dense as along a real curb.
     for (float a = a0 + 6; a + 5 < a1; a += uni(rng, 5.6f, 7.0f)) {
-      if (uni(rng, 0, 1) > 0.72f) continue;
+      if (uni(rng, 0, 1) > kParkedShare) continue;
       const uint16_t id = ids.take();
       Trajectory parked;
       parked.path = Path::line(at(a, side * 8.25f).head<2>().cast<double>(),
@@ -152,7 +153,7 @@ void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& 
     const float len = (b - a).norm(), yaw = std::atan2(d.y(), d.x());
     for (float s = uni(rng, 0, 4); s < len - 6;) {
       const float w = std::min(uni(rng, 8, 26), len - s), depth = uni(rng, 10, max_depth);
-      const float setback = uni(rng, 0.5f, 3.f);
+      const float setback = uni(rng, 1.f, 9.f);  // front yards
       const Eigen::Vector2f c = a + d * (s + w / 2) + in * (setback + depth / 2);
       addBuilding(m, {c.x(), c.y(), kCurbH}, {w, depth, uni(rng, 6, 22)}, yaw);
       s += w;

@@ -1,0 +1,188 @@
+// Every writer round-trips through its reader, and writes are atomic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <random>
+
+#include "io_test_util.hpp"
+#include "unilips/core/se3.hpp"
+#include "unilips/io/atomic_file.hpp"
+#include "unilips/io/image_png.hpp"
+#include "unilips/io/kitti_bin.hpp"
+#include "unilips/io/label_file.hpp"
+#include "unilips/io/oxts.hpp"
+#include "unilips/io/ply.hpp"
+#include "unilips/io/poses_file.hpp"
+
+namespace unilips::io {
+namespace {
+using namespace unilips::io::test;
+
+TEST(Writers, LabelsRoundTrip) {
+  TempDir tmp;
+  std::vector<uint32_t> labels;
+  for (uint32_t i = 0; i < 1000; ++i) labels.push_back((i % 7) << 16 | (i % 260));
+  writeLabels(tmp / "labels/000001.label", labels);
+  EXPECT_EQ(fs::file_size(tmp / "labels/000001.label"), 4000u);
+  EXPECT_EQ(readLabels(tmp / "labels/000001.label", 1000), labels);
+}
+
+TEST(Writers, KittiBinRoundTrip) {
+  TempDir tmp;
+  core::PointCloud cloud;
+  for (int i = 0; i < 100; ++i) {
+    cloud.push_back(Eigen::Vector3f(0.1f * i, -2.0f * i, 1e-3f * i), 0.01f * i, 0.0f);
+  }
+  writeKittiBin(tmp / "a.bin", cloud);
+  EXPECT_EQ(fs::file_size(tmp / "a.bin"), 1600u);
+  const core::PointCloud back = readKittiBin(tmp / "a.bin");
+  ASSERT_EQ(back.size(), cloud.size());
+  EXPECT_EQ(back.xyz, cloud.xyz);
+  EXPECT_EQ(back.intensity, cloud.intensity);
+  EXPECT_FALSE(back.hasTime());
+}
+
+TEST(Writers, PosesRoundTripTo1e9) {
+  TempDir tmp;
+  std::vector<Eigen::Isometry3d> poses;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 50; ++i) {
+    poses.push_back(core::fromRollPitchYaw(
+        u(rng), 0.5 * u(rng), 3.0 * u(rng),
+        Eigen::Vector3d(1234.567890123 * u(rng), 98765.4321 * u(rng), 1e-7 * u(rng))));
+  }
+  writeKittiPoses(tmp / "poses/odometry.txt", poses);
+  const std::vector<Eigen::Isometry3d> back = readKittiPoses(tmp / "poses/odometry.txt");
+  ASSERT_EQ(back.size(), poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_LT((back[i].matrix() - poses[i].matrix()).cwiseAbs().maxCoeff(), 1e-9) << i;
+  }
+}
+
+TEST(Writers, PlyRoundTripAndFieldChecks) {
+  TempDir tmp;
+  std::vector<Eigen::Vector3f> xyz;
+  PlyField label{"label", {}, {}}, prob{"static_probability", {}, {}};
+  for (int i = 0; i < 500; ++i) {
+    xyz.emplace_back(0.5f * i, -0.25f * i, 3.0f);
+    label.u32.push_back(static_cast<uint32_t>(i * 9973u));
+    prob.f32.push_back(float(i) / 500.0f);
+  }
+  writePly(tmp / "map/static.ply", xyz, {label, prob});
+  const PlyData back = readPly(tmp / "map/static.ply");
+  EXPECT_EQ(back.xyz, xyz);
+  ASSERT_EQ(back.fields.size(), 2u);
+  ASSERT_NE(back.field("label"), nullptr);
+  EXPECT_EQ(back.field("label")->u32, label.u32);
+  ASSERT_NE(back.field("static_probability"), nullptr);
+  EXPECT_EQ(back.field("static_probability")->f32, prob.f32);
+  EXPECT_EQ(back.field("missing"), nullptr);
+
+  PlyField short_field{"label", {}, {1, 2, 3}};
+  EXPECT_THROW(writePly(tmp / "bad.ply", xyz, {short_field}), std::invalid_argument);
+  PlyField both{"x2", std::vector<float>(500, 1.0f), std::vector<uint32_t>(500, 1)};
+  EXPECT_THROW(writePly(tmp / "bad.ply", xyz, {both}), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(tmp / "bad.ply"));
+}
+
+TEST(Writers, DepthPngQuantisesTo1Over256) {
+  TempDir tmp;
+  cv::Mat depth(37, 53, CV_32FC1);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.3f, 250.0f);
+  for (int r = 0; r < depth.rows; ++r) {
+    for (int c = 0; c < depth.cols; ++c) depth.at<float>(r, c) = u(rng);
+  }
+  depth.at<float>(0, 0) = 0.0f;
+  depth.at<float>(0, 1) = -3.0f;
+  depth.at<float>(0, 2) = std::numeric_limits<float>::quiet_NaN();
+  depth.at<float>(0, 3) = std::numeric_limits<float>::infinity();
+  depth.at<float>(0, 4) = 1000.0f;  // beyond 65535 / 256 m: clamps
+  writeDepthPng(tmp / "dense/depth_image_02/000000.png", depth);
+  const cv::Mat back = readDepthPng(tmp / "dense/depth_image_02/000000.png");
+  ASSERT_EQ(back.type(), CV_32FC1);
+  ASSERT_EQ(back.size(), depth.size());
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(back.at<float>(0, c), 0.0f) << c;
+  EXPECT_FLOAT_EQ(back.at<float>(0, 4), 65535.0f / 256.0f);
+  double max_err = 0;
+  for (int r = 0; r < depth.rows; ++r) {
+    for (int c = (r == 0 ? 5 : 0); c < depth.cols; ++c) {
+      max_err = std::max(max_err, double(std::abs(back.at<float>(r, c) - depth.at<float>(r, c))));
+    }
+  }
+  EXPECT_LE(max_err, 0.5 / 256.0 + 1e-5);
+  EXPECT_GT(max_err, 0.0);  // it is quantised
+}
+
+TEST(Writers, LabelAndRgbPngRoundTrip) {
+  TempDir tmp;
+  cv::Mat labels(20, 30, CV_16UC1);
+  cv::randu(labels, 0, 260);
+  writeLabelPng(tmp / "seg2d/image_02/000000.png", labels);
+  const cv::Mat back = readLabelPng(tmp / "seg2d/image_02/000000.png");
+  ASSERT_EQ(back.type(), CV_16UC1);
+  EXPECT_EQ(cv::countNonZero(back != labels), 0);
+
+  cv::Mat bgr(20, 30, CV_8UC3);
+  cv::randu(bgr, 0, 256);
+  writeRgbPng(tmp / "rgb.png", bgr);
+  const cv::Mat rgb_back = readColorImage(tmp / "rgb.png");
+  ASSERT_EQ(rgb_back.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(rgb_back, bgr, cv::NORM_INF), 0.0);
+  EXPECT_THROW(writeLabelPng(tmp / "x.png", bgr), std::invalid_argument);
+  EXPECT_THROW(writeDepthPng(tmp / "x.png", labels), std::invalid_argument);
+}
+
+TEST(Writers, OxtsRoundTrip) {
+  TempDir tmp;
+  OxtsRecord r;
+  r.lat = 49.013141872681;
+  r.lon = 8.4378138518088;
+  r.yaw = 1.8456953267949;
+  r.az = 9.663174859472;
+  r.wu = 0.006226415927148;
+  r.navstat = 4;
+  r.numsats = 8;
+  r.orimode = 0;
+  writeOxtsFile(tmp / "oxts/data/0000000000.txt", r);
+  const OxtsRecord b = readOxtsFile(tmp / "oxts/data/0000000000.txt");
+  EXPECT_EQ(b.lat, r.lat);
+  EXPECT_EQ(b.lon, r.lon);
+  EXPECT_EQ(b.yaw, r.yaw);
+  EXPECT_EQ(b.az, r.az);
+  EXPECT_EQ(b.wu, r.wu);
+  EXPECT_EQ(b.navstat, 4);
+  EXPECT_EQ(b.numsats, 8);
+}
+
+TEST(AtomicFile, LeavesNoTemporaryAndReplacesContent) {
+  TempDir tmp;
+  writeTextAtomic(tmp / "out/run.yaml", "first\n");
+  writeTextAtomic(tmp / "out/run.yaml", "second\n");
+  EXPECT_EQ(readFileBytes(tmp / "out/run.yaml"), "second\n");
+  EXPECT_EQ(listTree(tmp.path()), (std::vector<std::string>{"out", "out/run.yaml"}));
+}
+
+TEST(AtomicFile, FailedWriteThrowsAndLeavesNothing) {
+  TempDir tmp;
+  // The parent "folder" is a regular file: the folder cannot be created (works even as root).
+  writeTextAtomic(tmp / "blocker", "x");
+  const fs::path target = tmp / "blocker" / "sub" / "000000.label";
+  try {
+    writeTextAtomic(target, "data");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_TRUE(contains(e.what(), target.string())) << e.what();
+  }
+  // The target exists as a non-empty folder: the rename fails after the temp was written.
+  fs::create_directories(tmp / "taken" / "inside");
+  EXPECT_THROW(writeTextAtomic(tmp / "taken", "data"), std::runtime_error);
+  EXPECT_EQ(listTree(tmp.path()), (std::vector<std::string>{"blocker", "taken", "taken/inside"}));
+}
+
+}  // namespace
+}  // namespace unilips::io

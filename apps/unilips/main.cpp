@@ -2,8 +2,10 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
+#include "config_yaml.hpp"
 
 int main(int argc, char** argv) {
   using namespace unilips;
@@ -12,8 +14,23 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   sim::SimConfig sim_config;
-  std::string scene = "urban", out;
+  // --config is applied before parsing, so options on the command line override the file.
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string file;
+    if (a == "--config" && i + 1 < argc) file = argv[i + 1];
+    if (a.rfind("--config=", 0) == 0) file = a.substr(9);
+    if (file.empty()) continue;
+    try {
+      app::loadSimConfig(file, sim_config);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "unilips: error: %s\n", e.what());
+      return 1;
+    }
+  }
+  std::string scene, out, sim_config_file;
   auto* simulate = app.add_subcommand("simulate", "Render a simulated drive with exact ground truth");
+  simulate->add_option("--config", sim_config_file, "YAML config (see config/default.yaml); options given here win");
   simulate->add_option("--scene", scene, "urban | highway")->check(CLI::IsMember({"urban", "highway"}))->capture_default_str();
   simulate->add_option("--frames", sim_config.frames, "LiDAR sweeps (10 Hz)")->check(CLI::PositiveNumber)->capture_default_str();
   simulate->add_option("--seed", sim_config.world.seed, "Random seed (same seed, same files)")->capture_default_str();
@@ -41,7 +58,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*simulate) {
-      sim_config.world.scene = sim::parseScene(scene);
+      if (!scene.empty()) sim_config.world.scene = sim::parseScene(scene);
       return app::runSimulate(sim_config, out);
     }
     if (*info) return app::runInfo(info_dir);

@@ -54,6 +54,10 @@ SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress
   if (config.frames <= 0) throw std::invalid_argument("frames must be positive");
   if (fs::exists(out) && !config.overwrite)
     throw std::runtime_error(out.string() + ": already exists (pass --overwrite to replace it)");
+  // Overwriting only ever replaces an earlier simulator output (or an empty folder).
+  if (fs::exists(out) && !fs::exists(out / "sim.yaml") && !fs::is_empty(out))
+    throw std::runtime_error(out.string() +
+                             ": exists and is not a simulator output; refusing to replace it");
   const fs::path tmp = out.string() + ".partial";
   fs::remove_all(tmp);
   fs::create_directories(tmp);

@@ -16,12 +16,13 @@ int runSimulate(const sim::SimConfig& config, const fs::path& out) {
   ProgressBar bar("simulate");
   const sim::SimSummary s =
       sim::simulate(config, out, [&](int done, int total) { bar.update(done, total); });
-  fmt::print("wrote {}\n  {} frames over {:.1f} s, ego path {:.1f} m\n  {:.0f} points per scan"
-             "\n  world: {} static triangles, {} moving actors, {} parked vehicles\n"
-             "  took {:.1f} s ({:.1f} frames/s)\n",
-             out.string(), s.frames, s.duration_s, s.path_length_m, s.mean_points_per_scan,
-             s.static_triangles, s.moving_actors, s.parked_vehicles, s.seconds,
-             s.frames / std::max(s.seconds, 1e-9));
+  fmt::print(
+      "wrote {}\n  {} frames over {:.1f} s, ego path {:.1f} m\n  {:.0f} points per scan"
+      "\n  world: {} static triangles, {} moving actors, {} parked vehicles\n"
+      "  took {:.1f} s ({:.1f} frames/s)\n",
+      out.string(), s.frames, s.duration_s, s.path_length_m, s.mean_points_per_scan,
+      s.static_triangles, s.moving_actors, s.parked_vehicles, s.seconds,
+      s.frames / std::max(s.seconds, 1e-9));
   return 0;
 }
 
@@ -49,10 +50,11 @@ int runInfo(const fs::path& dir) {
   }
   std::vector<std::string> truth;
   if (seq->labels(0)) truth.push_back("per-point labels");
-  for (const char* sub : {"gt/poses.txt", "gt/boxes", "gt/depth_image_02", "gt/label_image_02",
-                          "seg2d/image_02"})
+  for (const char* sub :
+       {"gt/poses.txt", "gt/boxes", "gt/depth_image_02", "gt/label_image_02", "seg2d/image_02"})
     if (fs::exists(dir / sub)) truth.push_back(sub);
-  fmt::print("  ground truth: {}\n", truth.empty() ? "none" : fmt::format("{}", fmt::join(truth, ", ")));
+  fmt::print("  ground truth: {}\n",
+             truth.empty() ? "none" : fmt::format("{}", fmt::join(truth, ", ")));
   return 0;
 }
 

@@ -36,15 +36,15 @@ void loadSimConfig(const std::filesystem::path& file, sim::SimConfig& c) {
       {"calib_error_deg", [&](const YAML::Node& n) { c.calib_error_deg = n.as<double>(); }},
       {"calib_error_m", [&](const YAML::Node& n) { c.calib_error_m = n.as<double>(); }},
       {"segmenter_strength", [&](const YAML::Node& n) { c.segmenter.strength = n.as<double>(); }},
-      {"imu", [&](const YAML::Node& n) {
-         const std::map<std::string, double*> f = {
-             {"rate_hz", &c.imu.rate_hz},
-             {"accel_noise_m_s2", &c.imu.accel_noise_m_s2},
-             {"gyro_noise_rad_s", &c.imu.gyro_noise_rad_s},
-             {"accel_bias_m_s2", &c.imu.accel_bias_m_s2},
-             {"gyro_bias_rad_s", &c.imu.gyro_bias_rad_s},
-             {"accel_bias_walk", &c.imu.accel_bias_walk},
-             {"gyro_bias_walk", &c.imu.gyro_bias_walk}};
+      {"imu",
+       [&](const YAML::Node& n) {
+         const std::map<std::string, double*> f = {{"rate_hz", &c.imu.rate_hz},
+                                                   {"accel_noise_m_s2", &c.imu.accel_noise_m_s2},
+                                                   {"gyro_noise_rad_s", &c.imu.gyro_noise_rad_s},
+                                                   {"accel_bias_m_s2", &c.imu.accel_bias_m_s2},
+                                                   {"gyro_bias_rad_s", &c.imu.gyro_bias_rad_s},
+                                                   {"accel_bias_walk", &c.imu.accel_bias_walk},
+                                                   {"gyro_bias_walk", &c.imu.gyro_bias_walk}};
          for (const auto& kv : n) {
            const auto key = kv.first.as<std::string>();
            if (!f.count(key)) throw io::InputError(file, "unknown key simulate.imu." + key);

@@ -9,8 +9,9 @@
 
 int main(int argc, char** argv) {
   using namespace unilips;
-  CLI::App app{"unilips: unified LiDAR pseudo-labels (semantics, boxes, dense depth) from "
-               "unlabeled driving logs"};
+  CLI::App app{
+      "unilips: unified LiDAR pseudo-labels (semantics, boxes, dense depth) from "
+      "unlabeled driving logs"};
   app.require_subcommand(1);
 
   sim::SimConfig sim_config;
@@ -29,31 +30,58 @@ int main(int argc, char** argv) {
     }
   }
   std::string scene, out, sim_config_file;
-  auto* simulate = app.add_subcommand("simulate", "Render a simulated drive with exact ground truth");
-  simulate->add_option("--config", sim_config_file, "YAML config (see config/default.yaml); options given here win");
-  simulate->add_option("--scene", scene, "urban | highway")->check(CLI::IsMember({"urban", "highway"}))->capture_default_str();
-  simulate->add_option("--frames", sim_config.frames, "LiDAR sweeps (10 Hz)")->check(CLI::PositiveNumber)->capture_default_str();
-  simulate->add_option("--seed", sim_config.world.seed, "Random seed (same seed, same files)")->capture_default_str();
-  simulate->add_option("--lidar", sim_config.lidar, "hdl64 | longrange")->check(CLI::IsMember({"hdl64", "longrange"}))->capture_default_str();
-  simulate->add_flag("--loop", sim_config.world.loop, "Urban: drive around a block back to the start");
-  simulate->add_option("--speed", sim_config.world.ego_speed_m_s, "Ego speed m/s (0 = scene default)")->capture_default_str();
-  simulate->add_option("--traffic", sim_config.world.traffic_density, "Traffic density factor")->capture_default_str();
-  simulate->add_option("--camera-lag", sim_config.camera_lag_s, "Camera delay after the LiDAR faces forward, s")->capture_default_str();
-  simulate->add_option("--calib-error-deg", sim_config.calib_error_deg, "Camera rotation calibration error, deg")->capture_default_str();
-  simulate->add_option("--seg-strength", sim_config.segmenter.strength, "Simulated 2D segmenter error strength (0 = perfect)")->capture_default_str();
-  simulate->add_flag("--no-camera", [&](int64_t) { sim_config.camera = false; }, "Skip the camera");
+  auto* simulate =
+      app.add_subcommand("simulate", "Render a simulated drive with exact ground truth");
+  simulate->add_option("--config", sim_config_file,
+                       "YAML config (see config/default.yaml); options given here win");
+  simulate->add_option("--scene", scene, "urban | highway")
+      ->check(CLI::IsMember({"urban", "highway"}))
+      ->capture_default_str();
+  simulate->add_option("--frames", sim_config.frames, "LiDAR sweeps (10 Hz)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  simulate->add_option("--seed", sim_config.world.seed, "Random seed (same seed, same files)")
+      ->capture_default_str();
+  simulate->add_option("--lidar", sim_config.lidar, "hdl64 | longrange")
+      ->check(CLI::IsMember({"hdl64", "longrange"}))
+      ->capture_default_str();
+  simulate->add_flag("--loop", sim_config.world.loop,
+                     "Urban: drive around a block back to the start");
+  simulate
+      ->add_option("--speed", sim_config.world.ego_speed_m_s, "Ego speed m/s (0 = scene default)")
+      ->capture_default_str();
+  simulate->add_option("--traffic", sim_config.world.traffic_density, "Traffic density factor")
+      ->capture_default_str();
+  simulate
+      ->add_option("--camera-lag", sim_config.camera_lag_s,
+                   "Camera delay after the LiDAR faces forward, s")
+      ->capture_default_str();
+  simulate
+      ->add_option("--calib-error-deg", sim_config.calib_error_deg,
+                   "Camera rotation calibration error, deg")
+      ->capture_default_str();
+  simulate
+      ->add_option("--seg-strength", sim_config.segmenter.strength,
+                   "Simulated 2D segmenter error strength (0 = perfect)")
+      ->capture_default_str();
+  simulate->add_flag(
+      "--no-camera", [&](int64_t) { sim_config.camera = false; }, "Skip the camera");
   simulate->add_flag("--overwrite", sim_config.overwrite, "Replace OUT if it exists");
   simulate->add_option("--out", out, "Output drive folder")->required();
 
   std::string info_dir;
-  auto* info = app.add_subcommand("info", "Describe a log: frames, sensors, time span, trajectory, ground truth");
-  info->add_option("dir", info_dir, "KITTI raw drive, KITTI odometry sequence or simulator output")->required();
+  auto* info = app.add_subcommand(
+      "info", "Describe a log: frames, sensors, time span, trajectory, ground truth");
+  info->add_option("dir", info_dir, "KITTI raw drive, KITTI odometry sequence or simulator output")
+      ->required();
 
   std::string demo_out = "unilips_demo";
   int demo_frames = 100;
   auto* demo = app.add_subcommand("demo", "Run on the built-in simulated world");
   demo->add_option("--out", demo_out, "Output folder")->capture_default_str();
-  demo->add_option("--frames", demo_frames, "Frames to simulate")->check(CLI::PositiveNumber)->capture_default_str();
+  demo->add_option("--frames", demo_frames, "Frames to simulate")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   try {

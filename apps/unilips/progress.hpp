@@ -1,17 +1,19 @@
 #pragma once
 // Terminal progress bar with rate and ETA, redrawn in place on a TTY and printed every 10 % to
 // logs otherwise.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <string>
-#include <unistd.h>
 
 namespace unilips::app {
 
 class ProgressBar {
  public:
   explicit ProgressBar(std::string label)
-      : label_(std::move(label)), start_(std::chrono::steady_clock::now()),
+      : label_(std::move(label)),
+        start_(std::chrono::steady_clock::now()),
         tty_(isatty(fileno(stderr))) {}
 
   void update(int done, int total) {

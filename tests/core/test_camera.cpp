@@ -22,8 +22,8 @@ TEST(Camera, ProjectsAndRejects) {
   const auto px = c.project({20, 0, 0});
   ASSERT_TRUE(px);
   EXPECT_NEAR(px->depth, 20 - 0.27 + 0.002745884, 1e-9);
-  EXPECT_FALSE(c.project({-20, 0, 0}));   // behind the camera
-  EXPECT_FALSE(c.project({5, 20, 0}));    // outside the image
+  EXPECT_FALSE(c.project({-20, 0, 0}));  // behind the camera
+  EXPECT_FALSE(c.project({5, 20, 0}));   // outside the image
 }
 
 TEST(Camera, RayThroughPixelHitsTheProjectedPoint) {

@@ -34,9 +34,11 @@ TEST(KdTree, MatchesBruteForce) {
     }
     const float r = 0.8f;
     const auto within = tree.radius(q, r);
-    const auto expected = std::count_if(all.begin(), all.end(), [&](auto& a) { return a.first <= r * r; });
+    const auto expected =
+        std::count_if(all.begin(), all.end(), [&](auto& a) { return a.first <= r * r; });
     EXPECT_EQ(static_cast<long>(within.size()), expected);
-    for (std::size_t k = 1; k < within.size(); ++k) EXPECT_LE(within[k - 1].distance_sq, within[k].distance_sq);
+    for (std::size_t k = 1; k < within.size(); ++k)
+      EXPECT_LE(within[k - 1].distance_sq, within[k].distance_sq);
     EXPECT_EQ(tree.nearest(q).index, all[0].second);
   }
 }

@@ -20,8 +20,10 @@ TEST(Labels, KnownIdsAndNames) {
 }
 
 TEST(Labels, MovableAndMovingSets) {
-  for (uint16_t id : {10, 11, 13, 15, 18, 20, 30, 31, 32, 252, 259}) EXPECT_TRUE(isMovable(id)) << id;
-  for (uint16_t id : {0, 40, 44, 48, 50, 70, 72, 80, 81, 99, 251}) EXPECT_FALSE(isMovable(id)) << id;
+  for (uint16_t id : {10, 11, 13, 15, 18, 20, 30, 31, 32, 252, 259})
+    EXPECT_TRUE(isMovable(id)) << id;
+  for (uint16_t id : {0, 40, 44, 48, 50, 70, 72, 80, 81, 99, 251})
+    EXPECT_FALSE(isMovable(id)) << id;
   EXPECT_TRUE(isMoving(251));
   EXPECT_FALSE(isMoving(10));
   EXPECT_EQ(toMoving(label::kCar), label::kMovingCar);

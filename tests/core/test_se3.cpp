@@ -22,7 +22,8 @@ TEST(Se3, ExpMatchesAngleAxisAndSmallAngles) {
   Vector6d xi;
   xi << 1, 2, 3, 0, 0, M_PI / 2;
   const Eigen::Isometry3d T = expSE3(xi);
-  EXPECT_NEAR((T.rotation() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0, 1e-12);
+  EXPECT_NEAR((T.rotation() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0,
+              1e-12);
   // Pure translation for zero rotation.
   xi << 1, 2, 3, 0, 0, 0;
   EXPECT_NEAR((expSE3(xi).translation() - Eigen::Vector3d(1, 2, 3)).norm(), 0, 1e-12);

@@ -10,7 +10,7 @@ namespace unilips::sim::testing {
 struct ScanStats {
   double points = 0;
   double share_beyond_40m = 0;
-  double share_ground = 0;             // z below -1.4 m: the road 1.73 m under the sensor
+  double share_ground = 0;              // z below -1.4 m: the road 1.73 m under the sensor
   std::array<double, 12> range_hist{};  // horizontal range, 10 m bins, last bin 110 m+
 
   void add(const core::PointCloud& c) {
@@ -31,7 +31,8 @@ struct ScanStats {
   }
   double totalVariation(const ScanStats& o) const {
     double tv = 0;
-    for (std::size_t i = 0; i < range_hist.size(); ++i) tv += std::abs(range_hist[i] - o.range_hist[i]);
+    for (std::size_t i = 0; i < range_hist.size(); ++i)
+      tv += std::abs(range_hist[i] - o.range_hist[i]);
     return tv / 2;
   }
 };

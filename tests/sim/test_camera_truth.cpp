@@ -27,7 +27,8 @@ TEST(CameraTruth, DepthImageAgreesWithVisibleLidarPoints) {
   for (std::size_t i = 0; i < s.cloud.size(); ++i) {
     const uint16_t sem = core::semanticOf(s.labels[i]);
     if (core::isMoving(sem)) continue;
-    const Eigen::Vector3d p_world = f.T_world_lidar(t0 + s.cloud.time_s[i]) * s.cloud.xyz[i].cast<double>();
+    const Eigen::Vector3d p_world =
+        f.T_world_lidar(t0 + s.cloud.time_s[i]) * s.cloud.xyz[i].cast<double>();
     const auto px = cam.project(T_lidarc_world * p_world);
     if (!px) continue;
     const int u = static_cast<int>(px->u), v = static_cast<int>(px->v);

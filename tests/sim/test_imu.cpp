@@ -40,7 +40,8 @@ TEST(Imu, StrapdownIntegrationFollowsTheTrajectory) {
       none.accel_bias_walk = none.gyro_bias_walk = 0;
   const auto exact = sim::simulateImu(ego, t0, t1, none, 42);
   double diff = 0;
-  for (std::size_t k = 0; k < imu.size(); ++k) diff += (imu[k].accel_m_s2 - exact[k].accel_m_s2).norm();
-  EXPECT_GT(diff / imu.size(), 0.02);  // the noise is really there
+  for (std::size_t k = 0; k < imu.size(); ++k)
+    diff += (imu[k].accel_m_s2 - exact[k].accel_m_s2).norm();
+  EXPECT_GT(diff / imu.size(), 0.02);                              // the noise is really there
   EXPECT_NEAR(exact[0].accel_m_s2.z(), core::kGravity_m_s2, 0.5);  // gravity included
 }

@@ -26,8 +26,8 @@ const std::vector<sim::CameraImages>& renders() {
     for (int frame : {0, 9, 18, 27}) {
       const double t = frame / f.lidar.rate_hz + 0.05;
       f.caster->setTime(t);
-      out.push_back(sim::renderCamera(*f.caster, cam, f.T_world_lidar(t) * cam.T_cam_lidar.inverse(),
-                                      f.lidar.max_range_m));
+      out.push_back(sim::renderCamera(
+          *f.caster, cam, f.T_world_lidar(t) * cam.T_cam_lidar.inverse(), f.lidar.max_range_m));
     }
     return out;
   }();
@@ -44,7 +44,8 @@ double pooledMiou(double strength) {
   const auto r = eval::computeIoU(cm);
   if (std::getenv("UNILIPS_VERBOSE")) {
     for (int c = 1; c < 20; ++c)
-      if (r.defined[c]) std::printf("  %-14s %5.1f\n", std::string(eval::trainClassName(c)).c_str(), r.iou_pct[c]);
+      if (r.defined[c])
+        std::printf("  %-14s %5.1f\n", std::string(eval::trainClassName(c)).c_str(), r.iou_pct[c]);
   }
   return r.miou_pct;
 }
@@ -55,8 +56,9 @@ TEST(SegmenterOnRender, DefaultStrengthInBandAndBandMovesWithStrength) {
   const double s = sim::SimConfig{}.segmenter.strength;  // the simulator's default
   const double m0 = pooledMiou(0.0), m05 = pooledMiou(0.5 * s), m1 = pooledMiou(s),
                m15 = pooledMiou(1.5 * s);
-  std::printf("rendered frames, pooled pixel mIoU: strength 0 %.1f, %.2f %.1f, %.2f %.1f, %.2f %.1f\n",
-              m0, 0.5 * s, m05, s, m1, 1.5 * s, m15);
+  std::printf(
+      "rendered frames, pooled pixel mIoU: strength 0 %.1f, %.2f %.1f, %.2f %.1f, %.2f %.1f\n", m0,
+      0.5 * s, m05, s, m1, 1.5 * s, m15);
   EXPECT_GT(m0, 97.0);  // only moving-* -> static mapping and nothing else
   EXPECT_GE(m1, kBandLow);
   EXPECT_LE(m1, kBandHigh);

@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path tempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("unilips_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("unilips_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
@@ -75,7 +76,8 @@ TEST(SimulateFiles, KittiRawReaderReadsTheSimulatorsOutput) {
   EXPECT_EQ(seq->image(0, 2).rows, 375);
   EXPECT_NEAR(seq->imu().size(), 61, 1);  // 100 Hz over 0.6 s
   const auto scan = seq->scan(2);
-  EXPECT_NEAR(static_cast<double>(scan.size()), summary.mean_points_per_scan, 0.1 * summary.mean_points_per_scan);
+  EXPECT_NEAR(static_cast<double>(scan.size()), summary.mean_points_per_scan,
+              0.1 * summary.mean_points_per_scan);
   ASSERT_TRUE(scan.hasTime());
   const auto labels = seq->labels(2);
   ASSERT_TRUE(labels);

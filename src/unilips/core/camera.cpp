@@ -16,6 +16,8 @@ Eigen::Vector3d Camera::rayThrough(double u, double v) const {
   return d.normalized();
 }
 
-Eigen::Vector3d Camera::opticalCentre() const { return -(K().inverse() * P.col(3)); }
+Eigen::Vector3d Camera::opticalCentre() const {
+  return -(K().inverse() * P.col(3));
+}
 
 }  // namespace unilips::core

@@ -14,11 +14,11 @@ struct Pixel {
 };
 
 struct Camera {
-  std::string name;                                         // e.g. "image_02"
+  std::string name;                                                     // e.g. "image_02"
   Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();  // rectified projection
-  Eigen::Isometry3d T_cam_lidar = Eigen::Isometry3d::Identity();       // LiDAR -> camera
-  int width = 0;   // pixels
-  int height = 0;  // pixels
+  Eigen::Isometry3d T_cam_lidar = Eigen::Isometry3d::Identity();        // LiDAR -> camera
+  int width = 0;                                                        // pixels
+  int height = 0;                                                       // pixels
 
   Eigen::Matrix3d K() const { return P.leftCols<3>(); }
   // Projects a LiDAR-frame point. Empty when it lies behind min_depth_m or outside the image.

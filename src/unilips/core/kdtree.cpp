@@ -38,8 +38,12 @@ KdTree::~KdTree() = default;
 KdTree::KdTree(KdTree&&) noexcept = default;
 KdTree& KdTree::operator=(KdTree&&) noexcept = default;
 
-std::size_t KdTree::size() const { return impl_->points.size(); }
-const std::vector<Eigen::Vector3f>& KdTree::points() const { return impl_->points; }
+std::size_t KdTree::size() const {
+  return impl_->points.size();
+}
+const std::vector<Eigen::Vector3f>& KdTree::points() const {
+  return impl_->points;
+}
 
 std::vector<Neighbor> KdTree::radius(const Eigen::Vector3f& q, float radius_m) const {
   std::vector<std::pair<std::size_t, float>> matches;

@@ -21,7 +21,6 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
 
 // Builds an isometry from a rotation (roll about x, pitch about y, yaw about z, applied as
 // Rz(yaw) * Ry(pitch) * Rx(roll)) and a translation.
-Eigen::Isometry3d fromRollPitchYaw(double roll, double pitch, double yaw,
-                                   const Eigen::Vector3d& t);
+Eigen::Isometry3d fromRollPitchYaw(double roll, double pitch, double yaw, const Eigen::Vector3d& t);
 
 }  // namespace unilips::core

@@ -36,17 +36,32 @@ const std::vector<Material>& materials() {
 
 uint8_t materialFor(uint16_t label) {
   switch (label) {
-    case lbl::kRoad: case lbl::kParking: return 1;
-    case lbl::kLaneMarking: return 2;
-    case lbl::kSidewalk: case lbl::kOtherGround: return 3;
-    case lbl::kTerrain: return 4;
-    case lbl::kBuilding: return 5;
-    case lbl::kVegetation: return 6;
-    case lbl::kTrunk: return 7;
-    case lbl::kPole: case lbl::kFence: return 8;
-    case lbl::kTrafficSign: return 9;
-    case lbl::kOtherStructure: case lbl::kOtherObject: return 12;
-    default: break;
+    case lbl::kRoad:
+    case lbl::kParking:
+      return 1;
+    case lbl::kLaneMarking:
+      return 2;
+    case lbl::kSidewalk:
+    case lbl::kOtherGround:
+      return 3;
+    case lbl::kTerrain:
+      return 4;
+    case lbl::kBuilding:
+      return 5;
+    case lbl::kVegetation:
+      return 6;
+    case lbl::kTrunk:
+      return 7;
+    case lbl::kPole:
+    case lbl::kFence:
+      return 8;
+    case lbl::kTrafficSign:
+      return 9;
+    case lbl::kOtherStructure:
+    case lbl::kOtherObject:
+      return 12;
+    default:
+      break;
   }
   if (core::isMovable(label)) {
     const uint16_t s = core::toStatic(label);
@@ -76,7 +91,8 @@ Mesh pedestrianMesh(const Eigen::Vector3f& size, uint16_t label, uint16_t instan
   const SurfaceTag tag{label, instance, materialFor(label)};
   const float h = size.z(), w = size.y(), l = size.x();
   Mesh m;
-  for (float sy : {-0.22f, 0.22f}) addBox(m, {0, sy * w, 0}, {0.5f * l, 0.3f * w, 0.47f * h}, 0, tag);
+  for (float sy : {-0.22f, 0.22f})
+    addBox(m, {0, sy * w, 0}, {0.5f * l, 0.3f * w, 0.47f * h}, 0, tag);
   addBox(m, {0, 0, 0.47f * h}, {0.6f * l, 0.85f * w, 0.38f * h}, 0, tag);
   addBox(m, {0, 0, 0.86f * h}, {0.35f * l, 0.35f * w, 0.14f * h}, 0, tag);
   return m;

@@ -14,10 +14,9 @@ constexpr uint8_t kCarPaintMaterial = 10;
 
 // Vehicles come in the usual paint colours, one per instance.
 Eigen::Vector3f carPaint(uint16_t instance) {
-  static const Eigen::Vector3f kPalette[] = {{0.85f, 0.85f, 0.85f}, {0.1f, 0.1f, 0.1f},
-                                             {0.5f, 0.5f, 0.52f},  {0.6f, 0.08f, 0.08f},
-                                             {0.1f, 0.2f, 0.5f},   {0.75f, 0.75f, 0.78f},
-                                             {0.2f, 0.35f, 0.2f},  {0.8f, 0.7f, 0.3f}};
+  static const Eigen::Vector3f kPalette[] = {
+      {0.85f, 0.85f, 0.85f}, {0.1f, 0.1f, 0.1f},    {0.5f, 0.5f, 0.52f}, {0.6f, 0.08f, 0.08f},
+      {0.1f, 0.2f, 0.5f},    {0.75f, 0.75f, 0.78f}, {0.2f, 0.35f, 0.2f}, {0.8f, 0.7f, 0.3f}};
   return kPalette[mix64(instance) % 8];
 }
 
@@ -42,7 +41,8 @@ CameraImages renderCamera(const RayCaster& caster, const core::Camera& camera,
       const auto hit = caster.cast(origin, dir, 0.1f, max_depth_m);
       if (!hit) {  // sky: light blue, brighter towards the horizon
         const float k = std::clamp(static_cast<float>(v) / camera.height, 0.f, 1.f);
-        rgb[u] = cv::Vec3b(static_cast<uint8_t>(235 - 40 * (1 - k)), static_cast<uint8_t>(205 - 30 * (1 - k)),
+        rgb[u] = cv::Vec3b(static_cast<uint8_t>(235 - 40 * (1 - k)),
+                           static_cast<uint8_t>(205 - 30 * (1 - k)),
                            static_cast<uint8_t>(170 - 40 * (1 - k)));
         continue;
       }

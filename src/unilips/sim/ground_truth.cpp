@@ -45,10 +45,11 @@ std::string formatBoxes(const std::vector<GtBox>& boxes) {
       "# track_id class moving x y z length width height yaw vx vy vz num_points"
       "  (LiDAR frame at the frame time; m, rad, m/s)\n";
   for (const GtBox& b : boxes)
-    s += fmt::format("{} {} {} {:.4f} {:.4f} {:.4f} {:.3f} {:.3f} {:.3f} {:.5f} {:.3f} {:.3f} {:.3f} {}\n",
-                     b.track_id, core::labelName(b.label), b.moving ? 1 : 0, b.centre.x(),
-                     b.centre.y(), b.centre.z(), b.size_lwh.x(), b.size_lwh.y(), b.size_lwh.z(),
-                     b.yaw, b.velocity.x(), b.velocity.y(), b.velocity.z(), b.num_points);
+    s += fmt::format(
+        "{} {} {} {:.4f} {:.4f} {:.4f} {:.3f} {:.3f} {:.3f} {:.5f} {:.3f} {:.3f} {:.3f} {}\n",
+        b.track_id, core::labelName(b.label), b.moving ? 1 : 0, b.centre.x(), b.centre.y(),
+        b.centre.z(), b.size_lwh.x(), b.size_lwh.y(), b.size_lwh.z(), b.yaw, b.velocity.x(),
+        b.velocity.y(), b.velocity.z(), b.num_points);
   return s;
 }
 

@@ -12,7 +12,7 @@ namespace unilips::sim {
 // One actor's box at one time, in the LiDAR frame at that time.
 struct GtBox {
   uint16_t track_id = 0;
-  uint16_t label = 0;     // static class (car, truck, bicyclist, person)
+  uint16_t label = 0;  // static class (car, truck, bicyclist, person)
   bool moving = false;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();    // m, box centre
   Eigen::Vector3f size_lwh = Eigen::Vector3f::Zero();  // m

@@ -22,8 +22,8 @@ std::vector<core::ImuSample> simulateImu(const Trajectory& body, double t0, doub
     const Eigen::Isometry3d T = body.pose(t);
     const Motion m = body.motion(t);
     out[k].t = t;
-    out[k].accel_m_s2 = T.rotation().transpose() * (m.accel_world - g) + ba +
-                        noise.accel_noise_m_s2 * gauss3(rng);
+    out[k].accel_m_s2 =
+        T.rotation().transpose() * (m.accel_world - g) + ba + noise.accel_noise_m_s2 * gauss3(rng);
     out[k].gyro_rad_s = m.omega_body + bg + noise.gyro_noise_rad_s * gauss3(rng);
     ba += noise.accel_bias_walk * std::sqrt(dt) * gauss3(rng);
     bg += noise.gyro_bias_walk * std::sqrt(dt) * gauss3(rng);

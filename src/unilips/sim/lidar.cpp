@@ -53,8 +53,10 @@ LidarConfig lidarPreset(const std::string& name) {
     const auto lower = linspace(-8.83f, -24.9f, 32);
     c.elevations_deg.insert(c.elevations_deg.end(), lower.begin(), lower.end());
     // KITTI's sensor sits 0.3 m above the roof of a 4.8 m x 1.8 m car.
-    c.ego_body = {Eigen::AlignedBox3f(Eigen::Vector3f(-0.7f, -0.7f, -1.73f), Eigen::Vector3f(0.5f, 0.7f, -0.32f)),
-                  Eigen::AlignedBox3f(Eigen::Vector3f(-2.9f, -0.92f, -1.73f), Eigen::Vector3f(1.9f, 0.92f, -0.88f))};
+    c.ego_body = {Eigen::AlignedBox3f(Eigen::Vector3f(-0.7f, -0.7f, -1.73f),
+                                      Eigen::Vector3f(0.5f, 0.7f, -0.32f)),
+                  Eigen::AlignedBox3f(Eigen::Vector3f(-2.9f, -0.92f, -1.73f),
+                                      Eigen::Vector3f(1.9f, 0.92f, -0.88f))};
   } else if (name == "longrange") {
     // 128 beams, dense near the horizon (0.1 deg over -4..+4) where far targets are.
     c.elevations_deg = linspace(15.f, 4.1f, 20);
@@ -66,7 +68,8 @@ LidarConfig lidarPreset(const std::string& name) {
     c.max_range_m = 250.f;
     c.far_dropout = 0.35f;
   } else {
-    throw std::invalid_argument("unknown LiDAR preset '" + name + "' (expected hdl64 or longrange)");
+    throw std::invalid_argument("unknown LiDAR preset '" + name +
+                                "' (expected hdl64 or longrange)");
   }
   return c;
 }
@@ -96,7 +99,8 @@ Sweep simulateSweep(const World& world, RayCaster& caster, const LidarConfig& li
     caster.setTime(t_start + 0.5 * (columnTime(lidar, c0) + columnTime(lidar, c1 - 1)));
     tbb::parallel_for(c0, c1, [&](int c) {
       const double t = columnTime(lidar, c);
-      const Eigen::Isometry3f T_world_lidar = (world.ego.pose(t_start + t) * T_body_lidar).cast<float>();
+      const Eigen::Isometry3f T_world_lidar =
+          (world.ego.pose(t_start + t) * T_body_lidar).cast<float>();
       const double az = columnAzimuth(lidar, c);
       const float ca = static_cast<float>(std::cos(az)), sa = static_cast<float>(std::sin(az));
       ColumnPoints& out = columns[c];
@@ -105,8 +109,8 @@ Sweep simulateSweep(const World& world, RayCaster& caster, const LidarConfig& li
         const Eigen::Vector3f d_lidar(cos_el[b] * ca, cos_el[b] * sa, sin_el[b]);
         if (hitsEgoBody(lidar.ego_body, d_lidar)) continue;
         const Eigen::Vector3f d_world = T_world_lidar.linear() * d_lidar;
-        const auto hit = caster.cast(T_world_lidar.translation(), d_world, lidar.min_range_m,
-                                     lidar.max_range_m);
+        const auto hit =
+            caster.cast(T_world_lidar.translation(), d_world, lidar.min_range_m, lidar.max_range_m);
         if (!hit) continue;
         const float refl = materials()[hit->tag.material].reflectivity;
         const float cos_inc = std::abs(hit->normal.dot(d_world));

@@ -9,9 +9,13 @@
 namespace unilips::sim {
 namespace {
 
-Eigen::Vector2d dir(double heading) { return {std::cos(heading), std::sin(heading)}; }
+Eigen::Vector2d dir(double heading) {
+  return {std::cos(heading), std::sin(heading)};
+}
 
-double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+double wrapAngle(double a) {
+  return std::atan2(std::sin(a), std::cos(a));
+}
 
 }  // namespace
 
@@ -74,8 +78,8 @@ PathPoint Path::at(double s) const {
   if (std::abs(g.curvature) < 1e-12) return {g.start + dir(g.heading0) * ds, g.heading0};
   // Arc: centre to the left (k > 0) or right (k < 0) of the start heading.
   const double r = 1.0 / g.curvature;
-  const Eigen::Vector2d centre = g.start + r * Eigen::Vector2d(-std::sin(g.heading0),
-                                                               std::cos(g.heading0));
+  const Eigen::Vector2d centre =
+      g.start + r * Eigen::Vector2d(-std::sin(g.heading0), std::cos(g.heading0));
   const double h = g.heading0 + g.curvature * ds;
   return {centre + r * Eigen::Vector2d(std::sin(h), -std::cos(h)), h};
 }

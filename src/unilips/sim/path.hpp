@@ -28,10 +28,10 @@ class Path {
  private:
   struct Segment {
     Eigen::Vector2d start;
-    double heading0 = 0;    // rad at the segment start
-    double curvature = 0;   // 1/m, 0 for lines, >0 turning left
-    double length = 0;      // m
-    double s0 = 0;          // arc length at the segment start
+    double heading0 = 0;   // rad at the segment start
+    double curvature = 0;  // 1/m, 0 for lines, >0 turning left
+    double length = 0;     // m
+    double s0 = 0;         // arc length at the segment start
   };
   void add(const Eigen::Vector2d& start, double heading, double curvature, double length);
   std::vector<Segment> segments_;
@@ -53,14 +53,14 @@ struct Trajectory {
   double speed_m_s = 10;      // mean speed
   double speed_wave_m_s = 0;  // amplitude of the speed oscillation
   double wave_period_s = 8;
-  double z_m = 0;             // body origin height above the ground
-  double sway_rad = 0;        // roll/pitch amplitude
+  double z_m = 0;       // body origin height above the ground
+  double sway_rad = 0;  // roll/pitch amplitude
   double sway_period_s = 3;
   double t_start_s = 0, t_end_s = 1e9;  // the mover exists in this interval only
 
   double arcLength(double t) const;
-  Eigen::Isometry3d pose(double t) const;   // T_world_body
-  Motion motion(double t) const;            // numerical derivatives of pose(t)
+  Eigen::Isometry3d pose(double t) const;  // T_world_body
+  Motion motion(double t) const;           // numerical derivatives of pose(t)
   bool activeAt(double t) const { return t >= t_start_s && t <= t_end_s; }
 };
 

@@ -19,7 +19,7 @@ struct CounterRng {
       : state(mix64(seed ^ mix64(stream ^ mix64(index)))) {}
   uint64_t next() { return state = mix64(state); }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double normal() {  // Box-Muller
+  double normal() {                                                           // Box-Muller
     const double u1 = 1.0 - uniform(), u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
   }

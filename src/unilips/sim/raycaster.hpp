@@ -12,9 +12,9 @@
 namespace unilips::sim {
 
 struct Hit {
-  float range_m = 0;                                 // distance along the unit ray
-  SurfaceTag tag;                                    // label, instance, material of the surface
-  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ(); // unit, world frame, facing the ray
+  float range_m = 0;                                  // distance along the unit ray
+  SurfaceTag tag;                                     // label, instance, material of the surface
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // unit, world frame, facing the ray
 };
 
 class RayCaster {
@@ -28,8 +28,8 @@ class RayCaster {
   void setTime(double t);
   double time() const { return time_; }
   // Nearest hit along origin + s * dir (dir unit, world frame) with s in [min_m, max_m].
-  std::optional<Hit> cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir,
-                          float min_m, float max_m) const;
+  std::optional<Hit> cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float min_m,
+                          float max_m) const;
 
  private:
   struct Impl;

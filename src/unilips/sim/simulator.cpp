@@ -17,8 +17,8 @@
 #include "unilips/sim/camera_render.hpp"
 #include "unilips/sim/ground_truth.hpp"
 #include "unilips/sim/kitti_writer.hpp"
-#include "unilips/sim/raycaster.hpp"
 #include "unilips/sim/random.hpp"
+#include "unilips/sim/raycaster.hpp"
 
 namespace unilips::sim {
 namespace fs = std::filesystem;
@@ -26,7 +26,9 @@ namespace {
 
 constexpr double kEpoch = 1767268800.0;  // 2026-01-01 12:00:00 UTC: the log clock's zero
 
-std::string frameName(int i) { return fmt::format("{:010d}", i); }
+std::string frameName(int i) {
+  return fmt::format("{:010d}", i);
+}
 
 std::string simYaml(const SimConfig& c) {
   return fmt::format(
@@ -82,7 +84,8 @@ SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress
     const double ts = i * period;
     const Sweep sweep = simulateSweep(world, caster, lidar, T_body_lidar, ts,
                                       mix64(config.world.seed) ^ static_cast<uint64_t>(i));
-    if (sweep.cloud.empty()) throw std::runtime_error(fmt::format("frame {}: the LiDAR saw nothing", i));
+    if (sweep.cloud.empty())
+      throw std::runtime_error(fmt::format("frame {}: the LiDAR saw nothing", i));
     io::writeKittiBin(tmp / "velodyne_points" / "data" / (name + ".bin"), sweep.cloud);
     io::writeLabels(tmp / "gt" / "labels" / (name + ".label"), sweep.labels);
     total_points += sweep.cloud.size();
@@ -98,7 +101,8 @@ SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress
     std::vector<GtBox> boxes = boxesAt(world, T_world_lidar, tf, lidar.max_range_m);
     for (GtBox& b : boxes)
       for (uint32_t w : sweep.labels)
-        if (core::instanceOf(w) == b.track_id && core::isMovable(core::semanticOf(w))) ++b.num_points;
+        if (core::instanceOf(w) == b.track_id && core::isMovable(core::semanticOf(w)))
+          ++b.num_points;
     io::writeTextAtomic(tmp / "gt" / "boxes" / (name + ".txt"), formatBoxes(boxes));
 
     if (config.camera) {
@@ -125,7 +129,8 @@ SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress
   io::writeKittiPoses(tmp / "gt" / "poses.txt", poses);
   writeKittiCalib(tmp, camera, T_velo_imu);
   const double t_last = config.frames * period;
-  writeOxts(tmp / "oxts", world.ego, simulateImu(world.ego, 0.0, t_last, config.imu, config.world.seed), kEpoch);
+  writeOxts(tmp / "oxts", world.ego,
+            simulateImu(world.ego, 0.0, t_last, config.imu, config.world.seed), kEpoch);
   io::writeTextAtomic(tmp / "sim.yaml", simYaml(config));
 
   if (fs::exists(out)) fs::remove_all(out);
@@ -137,7 +142,8 @@ SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress
     summary.path_length_m += (poses[i].translation() - poses[i - 1].translation()).norm();
   summary.duration_s = t_last;
   summary.static_triangles = world.static_mesh.numTriangles();
-  for (const Actor& a : world.actors) (a.moving ? summary.moving_actors : summary.parked_vehicles)++;
+  for (const Actor& a : world.actors)
+    (a.moving ? summary.moving_actors : summary.parked_vehicles)++;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return summary;
 }

@@ -37,7 +37,7 @@ struct SimConfig {
     s.strength = 0.6;
     return s;
   }();
-  bool overwrite = false;         // replace an existing output folder
+  bool overwrite = false;  // replace an existing output folder
 };
 
 struct SimSummary {

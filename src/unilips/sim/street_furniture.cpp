@@ -9,7 +9,9 @@ namespace unilips::sim {
 namespace lbl = core::label;
 namespace {
 
-SurfaceTag tagOf(uint16_t label) { return {label, 0, materialFor(label)}; }
+SurfaceTag tagOf(uint16_t label) {
+  return {label, 0, materialFor(label)};
+}
 float uni(std::mt19937_64& rng, float a, float b) {
   return std::uniform_real_distribution<float>(a, b)(rng);
 }
@@ -38,7 +40,8 @@ void addBush(Mesh& m, const Eigen::Vector3f& base, float radius_m, std::mt19937_
 
 void addStreetLight(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {
   addCylinder(m, base, 0.09f, 7.0f, 6, tagOf(lbl::kPole));
-  const Eigen::Vector3f arm = base + Eigen::Vector3f(std::cos(yaw_rad), std::sin(yaw_rad), 0) * 0.9f;
+  const Eigen::Vector3f arm =
+      base + Eigen::Vector3f(std::cos(yaw_rad), std::sin(yaw_rad), 0) * 0.9f;
   addBox(m, arm + Eigen::Vector3f(0, 0, 6.9f), {1.8f, 0.12f, 0.1f}, yaw_rad, tagOf(lbl::kPole));
 }
 
@@ -81,7 +84,8 @@ void addBuilding(Mesh& m, const Eigen::Vector3f& base, const Eigen::Vector3f& si
 void addShelter(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {
   const SurfaceTag tag = tagOf(lbl::kOtherStructure);
   const float c = std::cos(yaw_rad), s = std::sin(yaw_rad);
-  for (float lx : {-1.4f, 1.4f}) addBox(m, base + Eigen::Vector3f(c * lx, s * lx, 0), {0.1f, 1.4f, 2.4f}, yaw_rad, tag);
+  for (float lx : {-1.4f, 1.4f})
+    addBox(m, base + Eigen::Vector3f(c * lx, s * lx, 0), {0.1f, 1.4f, 2.4f}, yaw_rad, tag);
   addBox(m, base + Eigen::Vector3f(s * 0.65f, -c * 0.65f, 0), {2.9f, 0.05f, 2.2f}, yaw_rad, tag);
   addBox(m, base + Eigen::Vector3f(0, 0, 2.4f), {3.0f, 1.5f, 0.1f}, yaw_rad, tag, true);
 }

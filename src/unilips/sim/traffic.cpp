@@ -54,10 +54,10 @@ void addUrbanTraffic(World& world, const WorldConfig& c, int lo_i, int hi_i, int
         const Eigen::Vector2d axis_start = axis == 0 ? Eigen::Vector2d(dir > 0 ? a0 : a1, fixed)
                                                      : Eigen::Vector2d(fixed, dir > 0 ? a0 : a1);
         // Vehicles in the outer lane (the ego drives the inner one), cyclists at its edge.
-        fillLane(world, axis_start + right * 4.9, heading, len, uni(rng, 6, 12), d * len / 110,
-                 12, 0, ids, rng);
-        fillLane(world, axis_start + right * 6.55, heading, len, uni(rng, 3.5, 6), d * len / 200,
-                 8, lbl::kBicyclist, ids, rng, 0.02);
+        fillLane(world, axis_start + right * 4.9, heading, len, uni(rng, 6, 12), d * len / 110, 12,
+                 0, ids, rng);
+        fillLane(world, axis_start + right * 6.55, heading, len, uni(rng, 3.5, 6), d * len / 200, 8,
+                 lbl::kBicyclist, ids, rng, 0.02);
         // Pedestrians on both sidewalks, in both directions, at their own pace.
         for (double side : {-1.0, 1.0}) {
           const int n = static_cast<int>(d * len / 45 + uni(rng, 0, 1));

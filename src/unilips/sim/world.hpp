@@ -40,19 +40,19 @@ inline constexpr double kEgoBodyHeight = 0.93;
 // A box-shaped actor: a car, truck, cyclist or pedestrian. Its mesh is in its body frame (x
 // forward, origin at the centre of the box bottom); the box is its ground-truth extent.
 struct Actor {
-  uint16_t track_id = 0;            // instance id, unique in the world
-  uint16_t label = 0;               // static class (car, truck, bicyclist, person)
-  bool moving = true;               // false for parked vehicles (kept in the static mesh)
+  uint16_t track_id = 0;  // instance id, unique in the world
+  uint16_t label = 0;     // static class (car, truck, bicyclist, person)
+  bool moving = true;     // false for parked vehicles (kept in the static mesh)
   Eigen::Vector3f size_lwh = Eigen::Vector3f::Ones();  // m
-  Mesh mesh;                        // body frame; empty for parked vehicles
-  Trajectory trajectory;            // parked: speed 0
+  Mesh mesh;                                           // body frame; empty for parked vehicles
+  Trajectory trajectory;                               // parked: speed 0
 };
 
 struct World {
   SceneKind scene = SceneKind::kUrban;
-  Mesh static_mesh;               // everything that never moves, parked vehicles included
-  std::vector<Actor> actors;      // moving actors and parked vehicles (for their boxes)
-  Trajectory ego;                 // T_world_body of the ego vehicle (IMU frame)
+  Mesh static_mesh;           // everything that never moves, parked vehicles included
+  std::vector<Actor> actors;  // moving actors and parked vehicles (for their boxes)
+  Trajectory ego;             // T_world_body of the ego vehicle (IMU frame)
 };
 
 World makeWorld(const WorldConfig& config);

@@ -12,7 +12,9 @@ namespace unilips::sim {
 namespace lbl = core::label;
 namespace {
 
-SurfaceTag tagOf(uint16_t label) { return {label, 0, materialFor(label)}; }
+SurfaceTag tagOf(uint16_t label) {
+  return {label, 0, materialFor(label)};
+}
 float uni(std::mt19937_64& rng, float a, float b) {
   return std::uniform_real_distribution<float>(a, b)(rng);
 }
@@ -47,13 +49,15 @@ World makeHighwayWorld(const WorldConfig& c) {
                   {a + 6, s * y + 0.08f, 0.012f}, {a, s * y + 0.08f, 0.012f},
                   tagOf(lbl::kLaneMarking));
       addQuad(m, {x, s * road - 0.1f, 0.012f}, {xe, s * road - 0.1f, 0.012f},
-              {xe, s * road + 0.1f, 0.012f}, {x, s * road + 0.1f, 0.012f}, tagOf(lbl::kLaneMarking));
+              {xe, s * road + 0.1f, 0.012f}, {x, s * road + 0.1f, 0.012f},
+              tagOf(lbl::kLaneMarking));
       addFence(m, {x, s * (shoulder + 0.3f), 0}, {xe, s * (shoulder + 0.3f), 0}, 0.8f, true);
     }
     addFence(m, {x, 0, 0}, {xe, 0, 0}, 0.9f, true);  // median guard rail
   }
   for (float x = x0; x < x1; x += 50) {
-    for (float s : {-1.f, 1.f}) addStreetLight(m, {x, s * (shoulder + 1.2f), 0}, s < 0 ? M_PI / 2 : -M_PI / 2);
+    for (float s : {-1.f, 1.f})
+      addStreetLight(m, {x, s * (shoulder + 1.2f), 0}, s < 0 ? M_PI / 2 : -M_PI / 2);
   }
   for (float x = x0 + 150; x < x1; x += 350) {  // gantry with signs over the ego carriageway
     for (float y : {-shoulder - 1, 1.f}) addCylinder(m, {x, y, 0}, 0.25f, 7, 8, tagOf(lbl::kPole));
@@ -64,12 +68,14 @@ World makeHighwayWorld(const WorldConfig& c) {
   for (float s : {-1.f, 1.f}) {
     for (float x = x0; x < x1; x += uni(rng, 6, 16)) {
       const float y = s * uni(rng, 18, 45);
-      if (uni(rng, 0, 1) < 0.65f) addTree(m, {x, y, -0.1f}, uni(rng, 1.0f, 1.8f), rng);
-      else addBush(m, {x, y, -0.1f}, uni(rng, 0.8f, 2.0f), rng);
+      if (uni(rng, 0, 1) < 0.65f)
+        addTree(m, {x, y, -0.1f}, uni(rng, 1.0f, 1.8f), rng);
+      else
+        addBush(m, {x, y, -0.1f}, uni(rng, 0.8f, 2.0f), rng);
     }
     for (float x = x0; x < x1; x += uni(rng, 80, 200))
-      addBuilding(m, {x, s * uni(rng, 70, 140), -0.1f}, {uni(rng, 15, 40), uni(rng, 12, 30), uni(rng, 6, 18)},
-                  uni(rng, -0.2f, 0.2f));
+      addBuilding(m, {x, s * uni(rng, 70, 140), -0.1f},
+                  {uni(rng, 15, 40), uni(rng, 12, 30), uni(rng, 6, 18)}, uni(rng, -0.2f, 0.2f));
     for (float x = x0; x < x1; x += uni(rng, 120, 300))
       addTrafficSign(m, {x, s * (shoulder + 2.0f), 0}, s < 0 ? 0.f : static_cast<float>(M_PI), rng);
   }

@@ -13,10 +13,10 @@ namespace unilips::sim {
 namespace lbl = core::label;
 namespace {
 
-constexpr float kLaneW = 3.5f, kRoadHalf = 7.f, kParkHalf = 9.5f, kWalkHalf = 13.f,
-                kCurbH = 0.15f;
+constexpr float kLaneW = 3.5f, kRoadHalf = 7.f, kParkHalf = 9.5f, kWalkHalf = 13.f, kCurbH = 0.15f;
 constexpr double kEgoLane = 5.25;
-constexpr float kParkedShare = 0.45f;  // occupied parking slots  // the ego drives in the outer lane; traffic uses the inner
+constexpr float kParkedShare =
+    0.45f;  // occupied parking slots  // the ego drives in the outer lane; traffic uses the inner
 
 SurfaceTag tagOf(uint16_t label, uint16_t instance = 0) {
   return {label, instance, materialFor(label)};
@@ -24,11 +24,12 @@ SurfaceTag tagOf(uint16_t label, uint16_t instance = 0) {
 float uni(std::mt19937_64& rng, float a, float b) {
   return std::uniform_real_distribution<float>(a, b)(rng);
 }
-Eigen::Vector2d rightOf(const Eigen::Vector2d& d) { return {d.y(), -d.x()}; }
+Eigen::Vector2d rightOf(const Eigen::Vector2d& d) {
+  return {d.y(), -d.x()};
+}
 
 // Ego route through the grid: turn corners (intersection centres) offset into the right lane.
-Path egoRoute(const WorldConfig& c, double length_needed, std::mt19937_64& rng,
-              double& s0) {
+Path egoRoute(const WorldConfig& c, double length_needed, std::mt19937_64& rng, double& s0) {
   const double B = c.block_m;
   if (c.loop) {
     // Counter-clockwise around block (0,0): four left turns, back to the start.
@@ -48,7 +49,9 @@ Path egoRoute(const WorldConfig& c, double length_needed, std::mt19937_64& rng,
   std::uniform_real_distribution<double> u(0, 1);
   while (length < length_needed + B) {
     const double r = u(rng);
-    const Eigen::Vector2d next = r < 0.5 ? heading : (r < 0.75 ? Eigen::Vector2d(-heading.y(), heading.x()) : rightOf(heading));
+    const Eigen::Vector2d next =
+        r < 0.5 ? heading
+                : (r < 0.75 ? Eigen::Vector2d(-heading.y(), heading.x()) : rightOf(heading));
     if (next != heading) centres.push_back(at);
     heading = next;
     at += heading * B;
@@ -59,10 +62,14 @@ Path egoRoute(const WorldConfig& c, double length_needed, std::mt19937_64& rng,
   const std::size_t n = centres.size();
   std::vector<Eigen::Vector2d> corners;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d u = (centres[std::max<std::size_t>(i, 1)] - centres[std::max<std::size_t>(i, 1) - 1]).normalized();
-    const Eigen::Vector2d w = (centres[std::min(i + 1, n - 1)] - centres[std::min(i + 1, n - 1) - 1]).normalized();
+    const Eigen::Vector2d u =
+        (centres[std::max<std::size_t>(i, 1)] - centres[std::max<std::size_t>(i, 1) - 1])
+            .normalized();
+    const Eigen::Vector2d w =
+        (centres[std::min(i + 1, n - 1)] - centres[std::min(i + 1, n - 1) - 1]).normalized();
     const bool turn = i > 0 && i + 1 < n;
-    corners.push_back(centres[i] + kEgoLane * (turn ? Eigen::Vector2d(rightOf(u) + rightOf(w)) : rightOf(i == 0 ? w : u)));
+    corners.push_back(centres[i] + kEgoLane * (turn ? Eigen::Vector2d(rightOf(u) + rightOf(w))
+                                                    : rightOf(i == 0 ? w : u)));
   }
   s0 = 0;
   return Path::fromCorners(corners, 9.0, false);
@@ -72,8 +79,10 @@ Path egoRoute(const WorldConfig& c, double length_needed, std::mt19937_64& rng,
 void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::mt19937_64& rng,
                       InstanceCounter& ids, World& world) {
   auto rect = [&](float o0, float o1, float z, float cell, float bump, SurfaceTag tag) {
-    if (axis == 0) addGroundPatch(m, a0, fixed + o0, a1, fixed + o1, z, cell, bump, tag, rng);
-    else addGroundPatch(m, fixed + o0, a0, fixed + o1, a1, z, cell, bump, tag, rng);
+    if (axis == 0)
+      addGroundPatch(m, a0, fixed + o0, a1, fixed + o1, z, cell, bump, tag, rng);
+    else
+      addGroundPatch(m, fixed + o0, a0, fixed + o1, a1, z, cell, bump, tag, rng);
   };
   auto at = [&](float a, float o, float z = 0) {
     return axis == 0 ? Eigen::Vector3f(a, fixed + o, z) : Eigen::Vector3f(fixed + o, a, z);
@@ -85,8 +94,14 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
   for (float side : {-1.f, 1.f}) {
     rect(side < 0 ? -kParkHalf : kRoadHalf, side < 0 ? -kRoadHalf : kParkHalf, 0, 1.25f, 0.01f,
          tagOf(lbl::kParking));
-    if (axis == 0) addGroundPatch(m, walk0, fixed + (side < 0 ? -kWalkHalf : kParkHalf), walk1, fixed + (side < 0 ? -kParkHalf : kWalkHalf), kCurbH, 1.5f, 0.01f, tagOf(lbl::kSidewalk), rng);
-    else addGroundPatch(m, fixed + (side < 0 ? -kWalkHalf : kParkHalf), walk0, fixed + (side < 0 ? -kParkHalf : kWalkHalf), walk1, kCurbH, 1.5f, 0.01f, tagOf(lbl::kSidewalk), rng);
+    if (axis == 0)
+      addGroundPatch(m, walk0, fixed + (side < 0 ? -kWalkHalf : kParkHalf), walk1,
+                     fixed + (side < 0 ? -kParkHalf : kWalkHalf), kCurbH, 1.5f, 0.01f,
+                     tagOf(lbl::kSidewalk), rng);
+    else
+      addGroundPatch(m, fixed + (side < 0 ? -kWalkHalf : kParkHalf), walk0,
+                     fixed + (side < 0 ? -kParkHalf : kWalkHalf), walk1, kCurbH, 1.5f, 0.01f,
+                     tagOf(lbl::kSidewalk), rng);
     // Curb face.
     addQuad(m, at(a0, side * kParkHalf), at(a1, side * kParkHalf), at(a1, side * kParkHalf, kCurbH),
             at(a0, side * kParkHalf, kCurbH), tagOf(lbl::kSidewalk));
@@ -116,7 +131,8 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
     for (float a = a0 + uni(rng, 2, 8); a < a1 - 2; a += uni(rng, 8, 14))
       if (uni(rng, 0, 1) < 0.7f) addTree(m, at(a, side * 12.3f, kCurbH), uni(rng, 0.8f, 1.2f), rng);
     for (float a = a0 + 4; a < a1 - 2; a += 30)
-      addStreetLight(m, at(a + 1.5f, side * 12.6f, kCurbH), yaw_axis + (side > 0 ? -M_PI / 2 : M_PI / 2));
+      addStreetLight(m, at(a + 1.5f, side * 12.6f, kCurbH),
+                     yaw_axis + (side > 0 ? -M_PI / 2 : M_PI / 2));
     if (uni(rng, 0, 1) < 0.6f)
       addTrafficSign(m, at(side > 0 ? a0 + 2.5f : a1 - 2.5f, side * 12.7f, kCurbH),
                      yaw_axis + (side > 0 ? 0.f : static_cast<float>(M_PI)), rng);
@@ -137,11 +153,14 @@ void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& 
     const int n = static_cast<int>((x1 - x0) * (y1 - y0) / (plaza ? 300.f : 90.f));
     for (int k = 0; k < n; ++k) {
       const Eigen::Vector3f p(uni(rng, x0 + 3, x1 - 3), uni(rng, y0 + 3, y1 - 3), kCurbH);
-      if (uni(rng, 0, 1) < 0.6f) addTree(m, p, uni(rng, 0.9f, 1.5f), rng);
-      else addBush(m, p, uni(rng, 0.6f, 1.5f), rng);
+      if (uni(rng, 0, 1) < 0.6f)
+        addTree(m, p, uni(rng, 0.9f, 1.5f), rng);
+      else
+        addBush(m, p, uni(rng, 0.6f, 1.5f), rng);
     }
     if (plaza) addShelter(m, {(x0 + x1) / 2, (y0 + y1) / 2, kCurbH}, 0);
-    if (park) addFence(m, {x0 + 0.5f, y0 + 0.5f, kCurbH}, {x1 - 0.5f, y0 + 0.5f, kCurbH}, 1.1f, true);
+    if (park)
+      addFence(m, {x0 + 0.5f, y0 + 0.5f, kCurbH}, {x1 - 0.5f, y0 + 0.5f, kCurbH}, 1.1f, true);
     return;
   }
   // Buildings along the four edges, facing the street.
@@ -158,9 +177,12 @@ void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& 
       addBuilding(m, {c.x(), c.y(), kCurbH}, {w, depth, uni(rng, 6, 22)}, yaw);
       s += w;
       const float gap = uni(rng, 1.5f, 7.f);
-      const Eigen::Vector2f g0 = a + d * s + in * 0.4f, g1 = a + d * std::min(s + gap, len) + in * 0.4f;
-      if (uni(rng, 0, 1) < 0.5f) addFence(m, {g0.x(), g0.y(), kCurbH}, {g1.x(), g1.y(), kCurbH}, uni(rng, 1.2f, 2.f), false);
-      else if (gap > 2.5f) addBush(m, {(g0.x() + g1.x()) / 2, (g0.y() + g1.y()) / 2, kCurbH}, 1.0f, rng);
+      const Eigen::Vector2f g0 = a + d * s + in * 0.4f,
+                            g1 = a + d * std::min(s + gap, len) + in * 0.4f;
+      if (uni(rng, 0, 1) < 0.5f)
+        addFence(m, {g0.x(), g0.y(), kCurbH}, {g1.x(), g1.y(), kCurbH}, uni(rng, 1.2f, 2.f), false);
+      else if (gap > 2.5f)
+        addBush(m, {(g0.x() + g1.x()) / 2, (g0.y() + g1.y()) / 2, kCurbH}, 1.0f, rng);
       s += gap;
     }
   }
@@ -208,8 +230,10 @@ World makeUrbanWorld(const WorldConfig& c) {
         addGroundPatch(m, X - kParkHalf, Y - kParkHalf, X + kParkHalf, Y + kParkHalf, 0, 1.0f,
                        0.01f, tagOf(lbl::kRoad), rng);
       }
-      if (near(X + half, Y, half)) addStreetSegment(m, 0, Y, X + kParkHalf, X + B - kParkHalf, rng, ids, world);
-      if (near(X, Y + half, half)) addStreetSegment(m, 1, X, Y + kParkHalf, Y + B - kParkHalf, rng, ids, world);
+      if (near(X + half, Y, half))
+        addStreetSegment(m, 0, Y, X + kParkHalf, X + B - kParkHalf, rng, ids, world);
+      if (near(X, Y + half, half))
+        addStreetSegment(m, 1, X, Y + kParkHalf, Y + B - kParkHalf, rng, ids, world);
       if (near(X + half, Y + half, half))
         addBlock(m, X + kWalkHalf, Y + kWalkHalf, X + static_cast<float>(B) - kWalkHalf,
                  Y + static_cast<float>(B) - kWalkHalf, rng);

@@ -65,3 +65,19 @@ bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
 }
 
 }  // namespace unilips::core
+
+namespace unilips::core {
+
+std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
+                                             double voxel_m) {
+  std::unordered_map<Voxel, std::size_t, VoxelHash> seen;
+  seen.reserve(points.size());
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(points.size() / 4);
+  const VoxelHashMap grid(voxel_m);
+  for (const auto& p : points)
+    if (seen.emplace(grid.voxelOf(p), out.size()).second) out.push_back(p);
+  return out;
+}
+
+}  // namespace unilips::core

@@ -46,3 +46,11 @@ class VoxelHashMap {
 };
 
 }  // namespace unilips::core
+
+namespace unilips::core {
+
+// One point per voxel of size voxel_m (the first one met), in input order.
+std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
+                                             double voxel_m);
+
+}  // namespace unilips::core

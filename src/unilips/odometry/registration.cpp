@@ -1,0 +1,71 @@
+#include "unilips/odometry/registration.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include "unilips/core/se3.hpp"
+
+namespace unilips::odometry {
+namespace {
+
+struct NormalEquations {
+  Eigen::Matrix<double, 6, 6> JTJ = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> JTr = Eigen::Matrix<double, 6, 1>::Zero();
+  std::size_t n = 0;
+  NormalEquations& operator+=(const NormalEquations& o) {
+    JTJ += o.JTJ;
+    JTr += o.JTr;
+    n += o.n;
+    return *this;
+  }
+};
+
+// One linearisation: residual r = T p - q, Jacobian [I, -[T p]x] w.r.t. a left perturbation,
+// weighted by the Geman-McClure kernel w = k^2 / (k + r^2)^2 (scaled form).
+NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core::VoxelHashMap& map,
+                          const Eigen::Isometry3d& T, double max_dist, double kernel) {
+  const double k2 = kernel * kernel;
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, source.size(), 1024), NormalEquations{},
+      [&](const tbb::blocked_range<std::size_t>& r, NormalEquations acc) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const Eigen::Vector3d p = T * source[i].cast<double>();
+          Eigen::Vector3f q;
+          double d = 0;
+          if (!map.nearest(p.cast<float>(), q, d) || d > max_dist) continue;
+          const Eigen::Vector3d res = p - q.cast<double>();
+          Eigen::Matrix<double, 3, 6> J;
+          J.leftCols<3>().setIdentity();
+          J.rightCols<3>() = -core::hat(p);
+          const double w = k2 / ((kernel + res.squaredNorm()) * (kernel + res.squaredNorm()));
+          acc.JTJ.noalias() += w * J.transpose() * J;
+          acc.JTr.noalias() += w * J.transpose() * res;
+          ++acc.n;
+        }
+        return acc;
+      },
+      [](NormalEquations a, const NormalEquations& b) { return a += b; });
+}
+
+}  // namespace
+
+IcpResult alignPointToPoint(const std::vector<Eigen::Vector3f>& source,
+                            const core::VoxelHashMap& map, const Eigen::Isometry3d& initial,
+                            double max_correspondence_m, double kernel_m, const IcpConfig& config) {
+  IcpResult result;
+  result.T_map_scan = initial;
+  if (source.empty() || map.numVoxels() == 0) return result;
+  for (int it = 0; it < config.max_iterations; ++it) {
+    const NormalEquations ne =
+        linearise(source, map, result.T_map_scan, max_correspondence_m, kernel_m);
+    result.correspondences = ne.n;
+    result.iterations = it + 1;
+    if (ne.n < 6) break;
+    const core::Vector6d dx = ne.JTJ.ldlt().solve(-ne.JTr);
+    result.T_map_scan = core::expSE3(dx) * result.T_map_scan;
+    if (dx.norm() < config.convergence_m) break;
+  }
+  return result;
+}
+
+}  // namespace unilips::odometry

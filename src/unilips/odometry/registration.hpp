@@ -1,0 +1,29 @@
+#pragma once
+// Point-to-point ICP of a scan against the local voxel map: nearest neighbours among the 27
+// voxels around each point, Gauss-Newton on SE(3) with a Geman-McClure kernel.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "unilips/core/voxel_hash_map.hpp"
+
+namespace unilips::odometry {
+
+struct IcpConfig {
+  int max_iterations = 500;
+  double convergence_m = 1e-4;  // stop when the update is smaller (translation + rotation, rad)
+};
+
+struct IcpResult {
+  Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
+  int iterations = 0;
+  std::size_t correspondences = 0;
+};
+
+// Aligns source (scan frame) to the map starting from initial; correspondences farther than
+// max_correspondence_m are rejected, kernel_m is the Geman-McClure scale.
+IcpResult alignPointToPoint(const std::vector<Eigen::Vector3f>& source,
+                            const core::VoxelHashMap& map, const Eigen::Isometry3d& initial,
+                            double max_correspondence_m, double kernel_m,
+                            const IcpConfig& config = {});
+
+}  // namespace unilips::odometry

@@ -16,7 +16,7 @@ simulate:
   calib_error_deg: 0.15   # true camera rotation minus the written calibration, deg (our choice:
                           # enough to make labels bleed across borders as on real rigs)
   calib_error_m: 0.01     # ... translation, m
-  segmenter_strength: 0.6 # simulated 2D segmenter errors; 0.6 gives ~58 % pixel mIoU on the
+  segmenter_strength: 0.62 # simulated 2D segmenter errors; 0.62 gives ~60 % pixel mIoU on the
                           # rendered urban frames, near the paper's f_seg (0 = perfect)
   imu:
     rate_hz: 100

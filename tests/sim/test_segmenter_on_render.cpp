@@ -23,7 +23,7 @@ const std::vector<sim::CameraImages>& renders() {
     auto& f = SimFixture::get();
     const core::Camera cam = sim::rigCamera();
     std::vector<sim::CameraImages> out;
-    for (int frame : {0, 9, 18, 27}) {
+    for (int frame : {0, 5, 10, 15, 20, 25}) {
       const double t = frame / f.lidar.rate_hz + 0.05;
       f.caster->setTime(t);
       out.push_back(sim::renderCamera(

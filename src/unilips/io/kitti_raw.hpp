@@ -34,6 +34,7 @@ class KittiRawSequence : public Sequence {
   const std::vector<core::Camera>& cameras() const override { return cameras_; }
   cv::Mat image(std::size_t camera, std::size_t i) const override;
   const std::vector<core::ImuSample>& imu() const override { return imu_; }
+  Eigen::Isometry3d T_lidar_imu() const override { return T_velo_imu_; }
   std::optional<std::vector<Eigen::Isometry3d>> referencePoses() const override;
   std::optional<std::vector<uint32_t>> labels(std::size_t i) const override;
 

@@ -35,6 +35,8 @@ class Sequence {
   virtual const std::vector<core::Camera>& cameras() const = 0;
   virtual cv::Mat image(std::size_t camera, std::size_t i) const = 0;  // BGR 8-bit
   virtual const std::vector<core::ImuSample>& imu() const = 0;         // all samples, sorted
+  // IMU -> LiDAR extrinsic (maps IMU-frame vectors into the LiDAR frame); identity without IMU.
+  virtual Eigen::Isometry3d T_lidar_imu() const { return Eigen::Isometry3d::Identity(); }
   // Reference trajectory T_lidar0_lidari per frame (KITTI raw: OXTS interpolated at frame
   // times; odometry: poses.txt converted to the LiDAR frame inv(Tr) P Tr), if present.
   virtual std::optional<std::vector<Eigen::Isometry3d>> referencePoses() const = 0;

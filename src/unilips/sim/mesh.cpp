@@ -61,7 +61,7 @@ void addCylinder(Mesh& m, const Eigen::Vector3f& base, float radius_m, float hei
 }
 
 void addGroundPatch(Mesh& m, float x0, float y0, float x1, float y1, float z, float cell_m,
-                    float bump_m, SurfaceTag tag, std::mt19937_64& rng) {
+                    float bump_m, SurfaceTag tag, std::mt19937_64& rng, const HeightFn& height) {
   const int nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell_m)));
   const int ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell_m)));
   std::uniform_real_distribution<float> bump(-bump_m, bump_m);
@@ -70,8 +70,8 @@ void addGroundPatch(Mesh& m, float x0, float y0, float x1, float y1, float z, fl
     for (int i = 0; i <= nx; ++i) {
       // Border vertices stay at z so neighbouring patches and curbs meet without gaps.
       const bool border = i == 0 || j == 0 || i == nx || j == ny;
-      m.vertices.emplace_back(x0 + (x1 - x0) * i / nx, y0 + (y1 - y0) * j / ny,
-                              z + (border ? 0.f : bump(rng)));
+      const float x = x0 + (x1 - x0) * i / nx, y = y0 + (y1 - y0) * j / ny;
+      m.vertices.emplace_back(x, y, z + (height ? height(x, y) : 0.f) + (border ? 0.f : bump(rng)));
     }
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {

@@ -3,6 +3,7 @@
 // primitive builders the world generator uses. Units: metres; z up.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -33,9 +34,11 @@ void addBox(Mesh& m, const Eigen::Vector3f& base, const Eigen::Vector3f& size_lw
 void addCylinder(Mesh& m, const Eigen::Vector3f& base, float radius_m, float height_m, int sides,
                  SurfaceTag tag);
 // Axis-aligned ground patch [x0,x1]x[y0,y1] at height z, split into cells of about cell_m, each
-// vertex lifted by uniform noise in +-bump_m (surfaces are not perfectly flat).
+// vertex lifted by uniform noise in +-bump_m (surfaces are not perfectly flat) and by
+// height(x, y) when given (road camber, slopes).
+using HeightFn = std::function<float(float x, float y)>;
 void addGroundPatch(Mesh& m, float x0, float y0, float x1, float y1, float z, float cell_m,
-                    float bump_m, SurfaceTag tag, std::mt19937_64& rng);
+                    float bump_m, SurfaceTag tag, std::mt19937_64& rng, const HeightFn& height = {});
 // Porous foliage: `count` small random triangles ("leaves", edge about leaf_m) inside an
 // ellipsoid of the given radii around centre; rays pass through the gaps between them.
 void addFoliage(Mesh& m, const Eigen::Vector3f& centre, const Eigen::Vector3f& radii, int count,

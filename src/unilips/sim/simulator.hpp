@@ -30,11 +30,11 @@ struct SimConfig {
   double calib_error_deg = 0.15;  // true camera rotation differs from the written calibration
   double calib_error_m = 0.01;    // ... and its translation, m
   ImuNoise imu;
-  // The simulated 2D segmenter. Strength 0.6 puts its pixel mIoU on the rendered urban frames
-  // at about 58 %, near the paper's f_seg (tests/sim/test_segmenter_on_render.cpp).
+  // The simulated 2D segmenter. Strength 0.62 puts its pixel mIoU on the rendered urban frames
+  // at about 60 %, near the paper's f_seg (tests/sim/test_segmenter_on_render.cpp).
   SegmenterConfig segmenter = [] {
     SegmenterConfig s;
-    s.strength = 0.6;
+    s.strength = 0.62;
     return s;
   }();
   bool overwrite = false;  // replace an existing output folder

@@ -76,9 +76,29 @@ void addFence(Mesh& m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float
 void addBuilding(Mesh& m, const Eigen::Vector3f& base, const Eigen::Vector3f& size_lwh,
                  float yaw_rad) {
   const SurfaceTag tag = tagOf(lbl::kBuilding);
-  addBox(m, base, {size_lwh.x() - 0.3f, size_lwh.y() - 0.3f, 3.2f}, yaw_rad, tag);
-  addBox(m, base + Eigen::Vector3f(0, 0, 3.2f), {size_lwh.x(), size_lwh.y(), size_lwh.z() - 3.2f},
-         yaw_rad, tag, true);
+  const float l = size_lwh.x(), w = size_lwh.y(), h = size_lwh.z();
+  addBox(m, base, {l - 0.3f, w - 0.3f, 3.2f}, yaw_rad, tag);
+  addBox(m, base + Eigen::Vector3f(0, 0, 3.2f), {l, w, h - 3.2f}, yaw_rad, tag, true);
+  // Facade relief: pilasters every 3-5 m and a ledge above the ground floor, as real facades
+  // have (perfectly flat walls would leave registration nothing to hold on to along a street).
+  const float c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  auto local = [&](float lx, float ly, float z) {
+    return base + Eigen::Vector3f(c * lx - s * ly, s * lx + c * ly, z);
+  };
+  const uint32_t seed = static_cast<uint32_t>(std::abs(base.x() * 131.f + base.y() * 71.f));
+  const float spacing = 3.f + static_cast<float>(seed % 200) / 100.f;
+  for (int face = 0; face < 4; ++face) {
+    const bool along_x = face < 2;
+    const float len = along_x ? l : w, off = (along_x ? w : l) / 2 + 0.15f;
+    const float sign = face % 2 == 0 ? 1.f : -1.f;
+    for (float a = -len / 2 + 0.3f; a <= len / 2 - 0.3f; a += spacing) {
+      const Eigen::Vector3f p = along_x ? local(a, sign * off, 0) : local(sign * off, a, 0);
+      addBox(m, p, {0.5f, 0.5f, h}, yaw_rad, tag);
+    }
+    const Eigen::Vector3f mid = along_x ? local(0, sign * off, 3.2f) : local(sign * off, 0, 3.2f);
+    addBox(m, mid, along_x ? Eigen::Vector3f(len, 0.3f, 0.35f) : Eigen::Vector3f(0.3f, len, 0.35f),
+           yaw_rad, tag);
+  }
 }
 
 void addShelter(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {

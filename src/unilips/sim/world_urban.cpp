@@ -14,7 +14,10 @@ namespace lbl = core::label;
 namespace {
 
 constexpr float kLaneW = 3.5f, kRoadHalf = 7.f, kParkHalf = 9.5f, kWalkHalf = 13.f, kCurbH = 0.15f;
-constexpr double kEgoLane = 5.25;
+// Real roads are neither flat nor level: camber and a few cm of unevenness. A perfectly flat
+// road gives ring patterns that repeat from sweep to sweep and hide the ego motion.
+constexpr float kCrown = 0.12f, kRoadBump = 0.03f;
+constexpr double kEgoLane = 1.75;  // the ego drives the inner lane; traffic the outer (traffic.cpp)
 constexpr float kParkedShare =
     0.45f;  // occupied parking slots  // the ego drives in the outer lane; traffic uses the inner
 
@@ -78,17 +81,29 @@ Path egoRoute(const WorldConfig& c, double length_needed, std::mt19937_64& rng, 
 // Street segment between two intersections: axis along x (axis = 0) or y (axis = 1).
 void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::mt19937_64& rng,
                       InstanceCounter& ids, World& world) {
-  auto rect = [&](float o0, float o1, float z, float cell, float bump, SurfaceTag tag) {
+  // Road camber: the crown is kCrown above the gutter (about 2 % cross slope); it fades out
+  // over 8 m towards the (flat) intersections.
+  const HeightFn camber = [&, a0, a1](float x, float y) {
+    const float o = std::abs((axis == 0 ? y : x) - fixed), a = axis == 0 ? x : y;
+    const float fade = std::clamp(std::min(a - a0, a1 - a) / 8.f, 0.f, 1.f);
+    return o < kRoadHalf ? fade * kCrown * (1.f - o / kRoadHalf) : 0.f;
+  };
+  // Lane paint lies on the cambered road, clear of its bumps.
+  auto paint = [&](float a, float o) {
+    return camber(axis == 0 ? a : fixed + o, axis == 0 ? fixed + o : a) + kRoadBump + 0.005f;
+  };
+  auto rect = [&](float o0, float o1, float z, float cell, float bump, SurfaceTag tag,
+                  const HeightFn& h = {}) {
     if (axis == 0)
-      addGroundPatch(m, a0, fixed + o0, a1, fixed + o1, z, cell, bump, tag, rng);
+      addGroundPatch(m, a0, fixed + o0, a1, fixed + o1, z, cell, bump, tag, rng, h);
     else
-      addGroundPatch(m, fixed + o0, a0, fixed + o1, a1, z, cell, bump, tag, rng);
+      addGroundPatch(m, fixed + o0, a0, fixed + o1, a1, z, cell, bump, tag, rng, h);
   };
   auto at = [&](float a, float o, float z = 0) {
     return axis == 0 ? Eigen::Vector3f(a, fixed + o, z) : Eigen::Vector3f(fixed + o, a, z);
   };
   const float yaw_axis = axis == 0 ? 0.f : static_cast<float>(M_PI / 2);
-  rect(-kRoadHalf, kRoadHalf, 0, 1.0f, 0.01f, tagOf(lbl::kRoad));
+  rect(-kRoadHalf, kRoadHalf, 0, 1.0f, kRoadBump, tagOf(lbl::kRoad), camber);
   const float walk0 = axis == 0 ? a0 : a0 + (kWalkHalf - kParkHalf);
   const float walk1 = axis == 0 ? a1 : a1 - (kWalkHalf - kParkHalf);
   for (float side : {-1.f, 1.f}) {
@@ -107,8 +122,10 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
             at(a0, side * kParkHalf, kCurbH), tagOf(lbl::kSidewalk));
     // Lane divider, dashed 3 m every 9 m; centre line solid.
     for (float a = a0 + 2; a + 3 < a1; a += 9)
-      addQuad(m, at(a, side * kLaneW - 0.06f, 0.012f), at(a + 3, side * kLaneW - 0.06f, 0.012f),
-              at(a + 3, side * kLaneW + 0.06f, 0.012f), at(a, side * kLaneW + 0.06f, 0.012f),
+      addQuad(m, at(a, side * kLaneW - 0.06f, paint(a, side * kLaneW)),
+              at(a + 3, side * kLaneW - 0.06f, paint(a + 3, side * kLaneW)),
+              at(a + 3, side * kLaneW + 0.06f, paint(a + 3, side * kLaneW)),
+              at(a, side * kLaneW + 0.06f, paint(a, side * kLaneW)),
               tagOf(lbl::kLaneMarking));
     // Parked cars along the parking lane, dense as along a real curb.
     for (float a = a0 + 6; a + 5 < a1; a += uni(rng, 5.6f, 7.0f)) {
@@ -139,8 +156,12 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
     if (uni(rng, 0, 1) < 0.5f) addBin(m, at(uni(rng, a0 + 5, a1 - 5), side * 12.6f, kCurbH), rng);
     if (uni(rng, 0, 1) < 0.15f) addShelter(m, at((a0 + a1) / 2, side * 12.2f, kCurbH), yaw_axis);
   }
-  addQuad(m, at(a0, -0.08f, 0.012f), at(a1, -0.08f, 0.012f), at(a1, 0.08f, 0.012f),
-          at(a0, 0.08f, 0.012f), tagOf(lbl::kLaneMarking));
+  // Centre line in 2 m pieces following the crown.
+  for (float a = a0; a < a1 - 0.1f; a += 2.f) {
+    const float b = std::min(a + 2.f, a1);
+    addQuad(m, at(a, -0.08f, paint(a, 0)), at(b, -0.08f, paint(b, 0)), at(b, 0.08f, paint(b, 0)),
+            at(a, 0.08f, paint(a, 0)), tagOf(lbl::kLaneMarking));
+  }
 }
 
 // Block interior [x0,x1]x[y0,y1]: built-up, park or plaza.
@@ -201,7 +222,7 @@ World makeUrbanWorld(const WorldConfig& c) {
   world.ego.speed_m_s = speed;
   world.ego.speed_wave_m_s = 0.12 * speed;
   world.ego.z_m = kEgoBodyHeight;
-  world.ego.sway_rad = 0.004;
+  world.ego.sway_rad = 0.008;  // body roll / pitch, rad
 
   // Region of interest: every grid element within roi_m of the driven part of the route.
   std::vector<Eigen::Vector2d> route;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "odometry_runner.hpp"
+#include "unilips/eval/odometry.hpp"
 
 using namespace unilips;
 
@@ -19,9 +20,12 @@ TEST(OdometryKitti, Drive0013MatchesOxts) {
   const auto est = odometry::testing::runOdometry(*seq, odo);
   const auto ref = *seq->referencePoses();
   ASSERT_EQ(est.size(), ref.size());
-  double err_end = (est.back().translation() - ref.back().translation()).norm();
-  double path = 0;
-  for (std::size_t i = 1; i < ref.size(); ++i) path += (ref[i].translation() - ref[i - 1].translation()).norm();
-  std::printf("end error %.3f m over %.1f m (%.2f %%)\n", err_end, path, 100 * err_end / path);
-  EXPECT_LT(err_end / path, 0.03);
+  eval::OdometryEvalConfig cfg;
+  cfg.lengths_m = {10};
+  const auto e = eval::evaluateOdometry(est, ref, cfg);
+  std::printf("KITTI 0013 (40 frames, %.1f m): ATE %.3f m, t_rel(10 m) %.2f %%, final drift %.2f %%"
+              " (KISS-ICP on this machine: 0.089 m, 2.88 %%, 2.5 %%)\n",
+              e.path_length_m, e.ate_m, e.t_rel_pct, e.final_drift_pct);
+  EXPECT_LE(e.ate_m, 0.15);
+  EXPECT_LE(e.t_rel_pct, 3.0);
 }

@@ -1,6 +1,8 @@
 #include "unilips/odometry/odometry.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "unilips/core/se3.hpp"
 #include "unilips/odometry/deskew.hpp"
@@ -26,6 +28,21 @@ std::vector<Eigen::Vector3f> transformed(const std::vector<Eigen::Vector3f>& pts
   const Eigen::Isometry3f Tf = T.cast<float>();
   for (std::size_t i = 0; i < pts.size(); ++i) out[i] = Tf * pts[i];
   return out;
+}
+
+// Road height under the sensor (sensor frame, m): the most populated 10 cm bin of z among the
+// points 4-20 m away horizontally and below the sensor. NaN when there are too few.
+double groundHeight(const std::vector<Eigen::Vector3f>& pts) {
+  constexpr double kBin = 0.1, kLow = -4.0;
+  std::vector<int> hist(40, 0);
+  for (const auto& p : pts) {
+    const float r2 = p.x() * p.x() + p.y() * p.y();
+    if (r2 < 16.f || r2 > 400.f || p.z() >= 0.f || p.z() < kLow) continue;
+    ++hist[static_cast<std::size_t>((p.z() - kLow) / kBin)];
+  }
+  const auto best = std::max_element(hist.begin(), hist.end());
+  if (*best < 50) return std::numeric_limits<double>::quiet_NaN();
+  return kLow + (static_cast<double>(best - hist.begin()) + 0.5) * kBin;
 }
 
 }  // namespace
@@ -83,10 +100,19 @@ FrameResult Odometry::registerFrame(const FrameInput& frame) {
   }
   const double sigma = threshold() / 3.0;
   out.threshold_m = 3.0 * sigma;
+  std::vector<uint8_t> on_ground;
+  if (config_.ground_as_plane) {
+    const double z = groundHeight(cropped);
+    on_ground.resize(source.size(), 0);
+    if (std::isfinite(z))
+      for (std::size_t i = 0; i < source.size(); ++i)
+        on_ground[i] = std::abs(source[i].z() - z) < config_.ground_band_m;
+  }
   IcpResult icp;
   icp.T_map_scan = initial;
   if (!poses_.empty())
-    icp = alignPointToPoint(source, map_, initial, 3.0 * sigma, sigma / 3.0, config_.icp);
+    icp = alignPointToPoint(source, map_, initial, 3.0 * sigma, sigma / 3.0, config_.icp,
+                            config_.ground_as_plane ? &on_ground : nullptr);
   out.T_world_lidar = icp.T_map_scan;
   out.correspondences = icp.correspondences;
   out.iterations = icp.iterations;

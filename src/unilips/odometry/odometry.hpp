@@ -22,6 +22,10 @@ struct OdometryConfig {
   double initial_threshold_m = 2.0;  // correspondence threshold before any motion was seen
   double min_motion_m = 0.1;      // model errors are collected only once the ego moved this far
   bool deskew = true;
+  // Ground points (within ground_band_m of the road height found under the sensor) are
+  // registered point-to-plane along the up axis; false = plain point-to-point everywhere.
+  bool ground_as_plane = true;
+  double ground_band_m = 0.25;
   IcpConfig icp;
 };
 

@@ -23,8 +23,10 @@ struct NormalEquations {
 // One linearisation: residual r = T p - q, Jacobian [I, -[T p]x] w.r.t. a left perturbation,
 // weighted by the Geman-McClure kernel w = k^2 / (k + r^2)^2 (scaled form).
 NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core::VoxelHashMap& map,
-                          const Eigen::Isometry3d& T, double max_dist, double kernel) {
+                          const Eigen::Isometry3d& T, double max_dist, double kernel,
+                          const std::vector<uint8_t>* on_ground) {
   const double k2 = kernel * kernel;
+  const Eigen::Vector3d up = T.rotation().col(2);
   return tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, source.size(), 1024), NormalEquations{},
       [&](const tbb::blocked_range<std::size_t>& r, NormalEquations acc) {
@@ -33,10 +35,14 @@ NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core
           Eigen::Vector3f q;
           double d = 0;
           if (!map.nearest(p.cast<float>(), q, d) || d > max_dist) continue;
-          const Eigen::Vector3d res = p - q.cast<double>();
+          Eigen::Vector3d res = p - q.cast<double>();
           Eigen::Matrix<double, 3, 6> J;
           J.leftCols<3>().setIdentity();
           J.rightCols<3>() = -core::hat(p);
+          if (on_ground && (*on_ground)[i]) {  // point-to-plane along the sensor's up axis
+            res = up * up.dot(res);
+            J = up * (up.transpose() * J);
+          }
           const double w = k2 / ((kernel + res.squaredNorm()) * (kernel + res.squaredNorm()));
           acc.JTJ.noalias() += w * J.transpose() * J;
           acc.JTr.noalias() += w * J.transpose() * res;
@@ -51,13 +57,14 @@ NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core
 
 IcpResult alignPointToPoint(const std::vector<Eigen::Vector3f>& source,
                             const core::VoxelHashMap& map, const Eigen::Isometry3d& initial,
-                            double max_correspondence_m, double kernel_m, const IcpConfig& config) {
+                            double max_correspondence_m, double kernel_m, const IcpConfig& config,
+                            const std::vector<uint8_t>* on_ground) {
   IcpResult result;
   result.T_map_scan = initial;
   if (source.empty() || map.numVoxels() == 0) return result;
   for (int it = 0; it < config.max_iterations; ++it) {
     const NormalEquations ne =
-        linearise(source, map, result.T_map_scan, max_correspondence_m, kernel_m);
+        linearise(source, map, result.T_map_scan, max_correspondence_m, kernel_m, on_ground);
     result.correspondences = ne.n;
     result.iterations = it + 1;
     if (ne.n < 6) break;

@@ -96,7 +96,8 @@ Sweep simulateSweep(const World& world, RayCaster& caster, const LidarConfig& li
   for (int s = 0; s < slices; ++s) {
     const int c0 = s * lidar.columns / slices, c1 = (s + 1) * lidar.columns / slices;
     // Actors at the slice's mid time; within a slice they move by speed * 0.14 ms.
-    caster.setTime(t_start + 0.5 * (columnTime(lidar, c0) + columnTime(lidar, c1 - 1)));
+    const double ts = t_start + 0.5 * (columnTime(lidar, c0) + columnTime(lidar, c1 - 1));
+    caster.setTime(ts, (world.ego.pose(ts) * T_body_lidar).translation(), lidar.max_range_m);
     tbb::parallel_for(c0, c1, [&](int c) {
       const double t = columnTime(lidar, c);
       const Eigen::Isometry3f T_world_lidar =

@@ -47,6 +47,7 @@ struct RayCaster::Impl {
   std::vector<const Mesh*> meshes;     // same order
   std::vector<const Actor*> actors;    // same order ([0] = nullptr)
   std::vector<Eigen::Isometry3f> poses;
+  std::vector<uint8_t> hidden;  // currently moved out of the world
 
   explicit Impl(const World& w) : world(w) {
     device = rtcNewDevice(nullptr);
@@ -76,6 +77,7 @@ struct RayCaster::Impl {
     meshes.push_back(mesh);
     actors.push_back(actor);
     poses.push_back(Eigen::Isometry3f::Identity());
+    hidden.push_back(0);
   }
 };
 
@@ -84,16 +86,26 @@ RayCaster::~RayCaster() {
   for (RTCGeometry g : impl_->instances) rtcReleaseGeometry(g);
 }
 
-void RayCaster::setTime(double t) {
-  if (t == time_) return;
+void RayCaster::setTime(double t) { setTime(t, Eigen::Vector3d::Zero(), -1.0); }
+
+void RayCaster::setTime(double t, const Eigen::Vector3d& centre, double radius_m) {
+  if (t == time_ && centre == centre_ && radius_m == radius_m_) return;
   time_ = t;
+  centre_ = centre;
+  radius_m_ = radius_m;
   for (std::size_t i = 1; i < impl_->instances.size(); ++i) {
     const Actor& a = *impl_->actors[i];
-    Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
-    if (a.trajectory.activeAt(t))
-      T = a.trajectory.pose(t).cast<float>();
-    else
-      T.translation() = Eigen::Vector3f(0, 0, -1e5f);  // parked far below the world
+    bool hide = !a.trajectory.activeAt(t);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    if (!hide) {
+      pose = a.trajectory.pose(t);
+      hide = radius_m >= 0 && (pose.translation() - centre).norm() >
+                                  radius_m + a.size_lwh.norm();
+    }
+    if (hide && impl_->hidden[i]) continue;  // already out of the world
+    Eigen::Isometry3f T = pose.cast<float>();
+    if (hide) T = Eigen::Translation3f(0, 0, -1e5f) * Eigen::Isometry3f::Identity();
+    impl_->hidden[i] = hide;
     impl_->poses[i] = T;
     setTransform(impl_->instances[i], T);
   }

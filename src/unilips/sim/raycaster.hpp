@@ -24,8 +24,10 @@ class RayCaster {
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;
 
-  // Places every actor at its pose at time t (s); actors not active at t are moved far away.
+  // Places every actor at its pose at time t (s); actors not active at t, or farther than
+  // radius_m from `centre` (when given), are moved far away: they cannot be hit from there.
   void setTime(double t);
+  void setTime(double t, const Eigen::Vector3d& centre, double radius_m);
   double time() const { return time_; }
   // Nearest hit along origin + s * dir (dir unit, world frame) with s in [min_m, max_m].
   std::optional<Hit> cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float min_m,
@@ -35,6 +37,8 @@ class RayCaster {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   double time_ = -1;
+  Eigen::Vector3d centre_ = Eigen::Vector3d::Zero();
+  double radius_m_ = -1;  // < 0: no limit
 };
 
 }  // namespace unilips::sim

@@ -82,7 +82,7 @@ void addBuilding(Mesh& m, const Eigen::Vector3f& base, const Eigen::Vector3f& si
   // Facade relief: pilasters every 3-5 m and a ledge above the ground floor, as real facades
   // have (perfectly flat walls would leave registration nothing to hold on to along a street).
   const float c = std::cos(yaw_rad), s = std::sin(yaw_rad);
-  auto local = [&](float lx, float ly, float z) {
+  auto local = [&](float lx, float ly, float z) -> Eigen::Vector3f {
     return base + Eigen::Vector3f(c * lx - s * ly, s * lx + c * ly, z);
   };
   const uint32_t seed = static_cast<uint32_t>(std::abs(base.x() * 131.f + base.y() * 71.f));

@@ -1,0 +1,67 @@
+// f_pose throughput on the real KITTI raw drive 0013 (40 frames), scan reading included, and
+// the cost of its steps on one frame.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "unilips/core/voxel_hash_map.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/odometry/deskew.hpp"
+#include "unilips/odometry/odometry.hpp"
+
+using namespace unilips;
+
+namespace {
+const std::filesystem::path kDrive = std::filesystem::path(UNILIPS_DATA_DIR) /
+                                     "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
+
+odometry::FrameInput inputFor(const io::Sequence& seq, std::size_t i, const core::PointCloud& c) {
+  const auto sweep = *seq.sweepTimes(i);
+  return {&c, sweep.first, sweep.second - sweep.first, seq.frameTime(i) - sweep.first};
+}
+}  // namespace
+
+static void BM_OdometryKitti40Frames(benchmark::State& state) {
+  const auto seq = io::openSequence(kDrive);
+  double iterations = 0, correspondences = 0;
+  for (auto _ : state) {
+    odometry::Odometry odo;
+    for (std::size_t i = 0; i < seq->numFrames(); ++i) {
+      const core::PointCloud cloud = seq->scan(i);
+      const auto r = odo.registerFrame(inputFor(*seq, i, cloud));
+      iterations += r.iterations;
+      correspondences += static_cast<double>(r.correspondences);
+    }
+  }
+  const double frames = static_cast<double>(seq->numFrames() * state.iterations());
+  state.counters["icp_iterations"] = iterations / frames;
+  state.counters["correspondences"] = correspondences / frames;
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(seq->numFrames() * state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OdometryKitti40Frames)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+static void BM_ReadScan(benchmark::State& state) {
+  const auto seq = io::openSequence(kDrive);
+  for (auto _ : state) benchmark::DoNotOptimize(seq->scan(5));
+}
+BENCHMARK(BM_ReadScan)->Unit(benchmark::kMillisecond);
+
+static void BM_Deskew(benchmark::State& state) {
+  const auto seq = io::openSequence(kDrive);
+  const core::PointCloud cloud = seq->scan(5);
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  delta.translation().x() = 1.0;
+  for (auto _ : state) benchmark::DoNotOptimize(odometry::deskew(cloud, delta, 0.1, 0.05));
+}
+BENCHMARK(BM_Deskew)->Unit(benchmark::kMillisecond);
+
+static void BM_VoxelDownsample(benchmark::State& state) {
+  const auto seq = io::openSequence(kDrive);
+  const core::PointCloud cloud = seq->scan(5);
+  for (auto _ : state) benchmark::DoNotOptimize(core::voxelDownsample(cloud.xyz, 0.5));
+}
+BENCHMARK(BM_VoxelDownsample)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

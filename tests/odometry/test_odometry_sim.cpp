@@ -1,0 +1,59 @@
+// f_pose on simulated urban drives with exact ground truth: without the IMU and with it.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "odometry_runner.hpp"
+#include "unilips/eval/odometry.hpp"
+#include "unilips/io/poses_file.hpp"
+#include "unilips/sim/simulator.hpp"
+
+using namespace unilips;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 40-frame urban drive with a turn (seed 2), simulated once for all tests of this binary.
+const fs::path& simulatedDrive() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("unilips_odo_" + std::to_string(::getpid()));
+    sim::SimConfig c;
+    c.frames = 40;
+    c.camera = false;
+    c.world.seed = 2;
+    c.overwrite = true;
+    sim::simulate(c, d);
+    return d;
+  }();
+  return dir;
+}
+
+struct Cleanup {
+  ~Cleanup() { fs::remove_all(simulatedDrive()); }
+};
+
+eval::OdometryErrors runOn(bool use_imu) {
+  const auto seq = io::openSequence(simulatedDrive());
+  odometry::Odometry odo;
+  if (use_imu) odo.setImu(seq->imu(), seq->T_lidar_imu());
+  const auto est = odometry::testing::runOdometry(*seq, odo);
+  const auto gt = io::readKittiPoses(simulatedDrive() / "gt/poses.txt");
+  eval::OdometryEvalConfig cfg;
+  cfg.lengths_m = {10, 20};
+  return eval::evaluateOdometry(est, gt, cfg);
+}
+
+}  // namespace
+
+TEST(OdometrySim, UrbanWithoutAndWithImu) {
+  static Cleanup cleanup;
+  const auto no_imu = runOn(false);
+  const auto imu = runOn(true);
+  std::printf("sim urban 40 frames: no IMU t_rel %.3f %% ATE %.3f m | IMU t_rel %.3f %% ATE %.3f m\n",
+              no_imu.t_rel_pct, no_imu.ate_m, imu.t_rel_pct, imu.ate_m);
+  EXPECT_LE(no_imu.t_rel_pct, 1.0);
+  EXPECT_LE(no_imu.ate_m, 0.5);
+  EXPECT_LE(imu.t_rel_pct, 1.0);
+  EXPECT_LE(imu.ate_m, 0.5);
+}

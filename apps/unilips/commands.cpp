@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <set>
 
 #include "progress.hpp"
@@ -58,6 +59,16 @@ int runInfo(const fs::path& dir) {
   return 0;
 }
 
+int runRun(const fs::path& input, const fs::path& out, const pipeline::RunConfig& config) {
+  std::map<std::string, ProgressBar> bars;
+  const pipeline::RunSummary s =
+      pipeline::runPipeline(input, out, config, [&](const std::string& stage, int done, int total) {
+        bars.try_emplace(stage, stage).first->second.update(done, total);
+      });
+  fmt::print("wrote {} ({} frames)\nmetrics.json:\n{}", out.string(), s.frames, s.metrics_json);
+  return 0;
+}
+
 int runDemo(const fs::path& out, int frames) {
   sim::SimConfig config;
   config.frames = frames;
@@ -66,7 +77,11 @@ int runDemo(const fs::path& out, int frames) {
   fmt::print("unilips demo: simulating the default urban scene ({} frames) into {}\n", frames,
              drive.string());
   runSimulate(config, drive);
-  return runInfo(drive);
+  runInfo(drive);
+  pipeline::RunConfig run;
+  run.overwrite = true;
+  fmt::print("\nunilips demo: running the pipeline into {}\n", (out / "run").string());
+  return runRun(drive, out / "run", run);
 }
 
 }  // namespace unilips::app

@@ -1,7 +1,9 @@
-# Dependencies point one way: core <- eval, io <- sim <- apps.
+# Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping <- pipeline
+# <- apps.
 add_subdirectory(core)
 add_subdirectory(eval)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(odometry)
 add_subdirectory(dynamics)
+add_subdirectory(pipeline)

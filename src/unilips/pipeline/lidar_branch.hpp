@@ -1,0 +1,51 @@
+#pragma once
+// The LiDAR branch over a sequence (§3.1): f_pose odometry, then f_mos initial moving flags on
+// scans deskewed with the odometry's own velocity. Scans are read frame by frame; only the
+// f_mos window (2 * window + 1 scans) is held in memory.
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "unilips/dynamics/mos.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/odometry/odometry.hpp"
+
+namespace unilips::pipeline {
+
+using Progress = std::function<void(const std::string& stage, int done, int total)>;
+
+struct LidarBranchConfig {
+  odometry::OdometryConfig odometry;
+  dynamics::MosConfig mos;
+  bool use_imu = true;  // gyro rotation prior when the log's IMU covers the sweeps
+};
+
+struct LidarBranchResult {
+  std::vector<Eigen::Isometry3d> poses;      // T_lidar0_lidar at the frame times (odometry)
+  std::vector<std::vector<uint8_t>> moving;  // f_mos flag per point of every scan
+  int frames_with_imu = 0;                   // frames whose deskew/prior used the IMU
+  double odometry_s = 0, mos_s = 0;          // wall time
+};
+
+// Sweep timing of frame i: start (s, log clock), duration and the pose time within the sweep.
+odometry::FrameInput frameTiming(const io::Sequence& seq, std::size_t i);
+
+// Scan i moved to its frame time with the constant twist that the poses around it give.
+core::PointCloud deskewedScan(const io::Sequence& seq, std::size_t i,
+                              const std::vector<Eigen::Isometry3d>& poses);
+
+std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq,
+                                           const LidarBranchConfig& config,
+                                           int* frames_with_imu = nullptr,
+                                           const Progress& progress = {});
+
+std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
+                                         const std::vector<Eigen::Isometry3d>& poses,
+                                         const dynamics::MosConfig& config,
+                                         const Progress& progress = {});
+
+LidarBranchResult runLidarBranch(const io::Sequence& seq, const LidarBranchConfig& config,
+                                 const Progress& progress = {});
+
+}  // namespace unilips::pipeline

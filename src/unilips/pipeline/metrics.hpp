@@ -1,0 +1,20 @@
+#pragma once
+// metrics.json figures of the LiDAR branch against a sequence's ground truth: one flat key per
+// figure (DESIGN.md "Evaluation"); percentages 0-100, metres, seconds.
+#include <map>
+#include <string>
+
+#include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/lidar_branch.hpp"
+
+namespace unilips::pipeline {
+
+using Metrics = std::map<std::string, double>;
+
+// odometry.* against the reference trajectory (when present), mos_init.* against per-point
+// labels (when present), runtime.*.
+Metrics lidarBranchMetrics(const io::Sequence& seq, const LidarBranchResult& result);
+
+std::string metricsJson(const Metrics& metrics);
+
+}  // namespace unilips::pipeline

@@ -1,0 +1,64 @@
+#include "unilips/pipeline/run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <stdexcept>
+
+#include "unilips/core/labels.hpp"
+#include "unilips/io/atomic_file.hpp"
+#include "unilips/io/label_file.hpp"
+#include "unilips/io/poses_file.hpp"
+#include "unilips/pipeline/metrics.hpp"
+
+namespace unilips::pipeline {
+namespace fs = std::filesystem;
+
+RunSummary runPipeline(const fs::path& input, const fs::path& out, const RunConfig& config,
+                       const Progress& progress) {
+  if (fs::exists(out) && !config.overwrite)
+    throw std::runtime_error(out.string() + ": already exists (pass --overwrite to replace it)");
+  if (fs::exists(out) && !fs::exists(out / "run.yaml") && !fs::is_empty(out))
+    throw std::runtime_error(out.string() + ": exists and is not a unilips run; refusing to replace it");
+  const auto seq = io::openSequence(input);
+  if (seq->numFrames() == 0) throw std::runtime_error(input.string() + ": no LiDAR frames");
+  const fs::path tmp = out.string() + ".partial";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+
+  const LidarBranchResult lidar = runLidarBranch(*seq, config.lidar, progress);
+  io::writeKittiPoses(tmp / "poses" / "odometry.txt", lidar.poses);
+  for (std::size_t i = 0; i < seq->numFrames(); ++i) {
+    std::vector<uint32_t> words(lidar.moving[i].size());
+    for (std::size_t k = 0; k < words.size(); ++k)
+      words[k] = lidar.moving[i][k] ? core::label::kMoving : 9;  // SemanticKITTI-MOS: 9 static
+    io::writeLabels(tmp / "mos_init" / (seq->frameName(i) + ".label"), words);
+  }
+  const Metrics metrics = lidarBranchMetrics(*seq, lidar);
+  RunSummary summary;
+  summary.frames = seq->numFrames();
+  summary.metrics_json = metricsJson(metrics);
+  io::writeTextAtomic(tmp / "metrics.json", summary.metrics_json);
+  io::writeTextAtomic(
+      tmp / "log.txt",
+      fmt::format("input {} ({}, {} frames)\nodometry {:.2f} s ({} frames with the IMU prior)\n"
+                  "mos_init {:.2f} s\n",
+                  input.string(), seq->format(), seq->numFrames(), lidar.odometry_s,
+                  lidar.frames_with_imu, lidar.mos_s));
+  const auto& o = config.lidar.odometry;
+  const auto& m = config.lidar.mos;
+  io::writeTextAtomic(
+      tmp / "run.yaml",
+      fmt::format("# unilips run: resolved configuration\nversion: 0.1.0\ninput: {}\n"
+                  "odometry:\n  max_range_m: {}\n  min_range_m: {}\n  voxel_m: {}\n"
+                  "  ground_as_plane: {}\n  use_imu: {}\nmos:\n  window: {}\n"
+                  "  free_space_margin_m: {}\n  min_conflicts: {}\n",
+                  fs::absolute(input).string(), o.max_range_m, o.min_range_m, o.voxel_m,
+                  o.ground_as_plane, config.lidar.use_imu, m.window, m.free_space_margin_m,
+                  m.min_conflicts));
+  if (fs::exists(out)) fs::remove_all(out);
+  fs::rename(tmp, out);
+  return summary;
+}
+
+}  // namespace unilips::pipeline

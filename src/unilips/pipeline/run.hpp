@@ -1,0 +1,27 @@
+#pragma once
+// `unilips run`: the pipeline stages on any readable sequence, into the output folder layout of
+// DESIGN.md. Written so far: poses/odometry.txt, mos_init/<frame>.label, run.yaml, log.txt and
+// metrics.json (figures against the log's ground truth when it has some). The folder is built
+// as OUT.partial and renamed when complete.
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "unilips/pipeline/lidar_branch.hpp"
+
+namespace unilips::pipeline {
+
+struct RunConfig {
+  LidarBranchConfig lidar;
+  bool overwrite = false;  // replace OUT when it is an earlier run's output
+};
+
+struct RunSummary {
+  std::size_t frames = 0;
+  std::string metrics_json;  // the metrics.json text
+};
+
+RunSummary runPipeline(const std::filesystem::path& input, const std::filesystem::path& out,
+                       const RunConfig& config, const Progress& progress = {});
+
+}  // namespace unilips::pipeline

@@ -1,0 +1,78 @@
+// `unilips run` end to end on a simulated drive (exact ground truth) and on the real KITTI raw
+// frames: outputs written in the documented layout, metrics against the ground truth.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "unilips/io/label_file.hpp"
+#include "unilips/io/poses_file.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/run.hpp"
+#include "unilips/sim/simulator.hpp"
+
+using namespace unilips;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempPath(const std::string& name) {
+  return fs::temp_directory_path() / ("unilips_run_" + name + "_" + std::to_string(::getpid()));
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST(Run, SimulatedDriveWritesPosesMovingFlagsAndMetrics) {
+  const fs::path drive = tempPath("sim"), out = tempPath("out");
+  sim::SimConfig c;
+  c.frames = 25;
+  c.camera = false;
+  c.world.seed = 2;
+  c.world.traffic_density = 2;  // enough movers to score f_mos
+  sim::simulate(c, drive);
+  pipeline::runPipeline(drive, out, {});
+  const auto seq = io::openSequence(drive);
+  ASSERT_EQ(io::readKittiPoses(out / "poses/odometry.txt").size(), 25u);
+  const auto flags = io::readLabels(out / "mos_init/0000000012.label", seq->scan(12).size());
+  for (uint32_t w : flags) ASSERT_TRUE(w == 9 || w == 251) << w;
+  const auto m = readJson(out / "metrics.json");
+  for (const char* key : {"odometry.t_rel_pct", "odometry.ate_m", "mos_init.iou",
+                          "runtime.odometry_s", "runtime.mos_init_s"})
+    ASSERT_TRUE(m.contains(key)) << key;
+  EXPECT_LE(m["odometry.t_rel_pct"].get<double>(), 1.0);
+  EXPECT_LE(m["odometry.ate_m"].get<double>(), 0.5);
+  EXPECT_GE(m["mos_init.iou"].get<double>(), 50.0);
+  EXPECT_TRUE(fs::exists(out / "run.yaml"));
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  // A second run refuses to replace the folder unless asked to.
+  EXPECT_THROW(pipeline::runPipeline(drive, out, {}), std::runtime_error);
+  fs::remove_all(drive);
+  fs::remove_all(out);
+}
+
+TEST(Run, RealKittiRawDrive) {
+  const fs::path drive = fs::path(UNILIPS_DATA_DIR) / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
+  const fs::path out = tempPath("kitti");
+  pipeline::runPipeline(drive, out, {});
+  const auto m = readJson(out / "metrics.json");
+  EXPECT_LE(m["odometry.ate_m"].get<double>(), 0.15);
+  EXPECT_FALSE(m.contains("mos_init.iou"));  // KITTI raw has no labels
+  fs::remove_all(out);
+}
+
+TEST(Run, BadInputNamesTheFolder) {
+  const fs::path missing = tempPath("missing");
+  try {
+    pipeline::runPipeline(missing, tempPath("never"), {});
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(tempPath("never")));
+}

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "unilips/core/voxel_hash_map.hpp"
 
 using namespace unilips::core;
@@ -26,4 +28,28 @@ TEST(VoxelHashMap, NearestAndRemoval) {
   EXPECT_FALSE(map.nearest({5, 5, 5}, p, d));  // nothing in the 27 voxels around
   map.removeFarFrom({0, 0, 0}, 2.0);
   EXPECT_EQ(map.numVoxels(), 2u);
+}
+
+// The pruned 27-voxel search returns what a brute-force search over those voxels returns.
+TEST(VoxelHashMap, NearestMatchesBruteForceOverNeighbourVoxels) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-4.f, 4.f);
+  VoxelHashMap map(1.0, 5);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  map.add(pts);
+  const auto stored = map.points();
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector3f q(u(rng), u(rng), u(rng));
+    const Voxel c = map.voxelOf(q);
+    float best = 1e9f;
+    for (const auto& p : stored) {
+      if ((map.voxelOf(p) - c).cwiseAbs().maxCoeff() > 1) continue;
+      best = std::min(best, (p - q).norm());
+    }
+    Eigen::Vector3f found;
+    double d = 0;
+    ASSERT_TRUE(map.nearest(q, found, d));
+    EXPECT_NEAR(d, best, 1e-5);
+  }
 }

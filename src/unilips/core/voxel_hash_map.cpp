@@ -45,20 +45,33 @@ const std::vector<Eigen::Vector3f>* VoxelHashMap::pointsIn(const Voxel& v) const
 bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
                            double& distance_m) const {
   const Voxel c = voxelOf(q);
+  const float size = static_cast<float>(voxel_size_m_);
+  // Position of q inside its voxel: a neighbour voxel can only hold a point nearer than the
+  // best so far when the gap from q to that voxel is smaller, so most of the 26 are skipped.
+  const Eigen::Vector3f local = q - c.cast<float>() * size;
   float best = std::numeric_limits<float>::max();
+  auto visit = [&](const Voxel& offset) {
+    float gap = 0;
+    for (int k = 0; k < 3; ++k) {
+      const float g = offset[k] < 0 ? local[k] : (offset[k] > 0 ? size - local[k] : 0.f);
+      gap += g * g;
+    }
+    if (gap >= best) return;
+    const auto* bucket = pointsIn(c + offset);
+    if (!bucket) return;
+    for (const auto& p : *bucket) {
+      const float d = (p - q).squaredNorm();
+      if (d < best) {
+        best = d;
+        out = p;
+      }
+    }
+  };
+  visit(Voxel(0, 0, 0));
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        const auto* bucket = pointsIn(c + Voxel(dx, dy, dz));
-        if (!bucket) continue;
-        for (const auto& p : *bucket) {
-          const float d = (p - q).squaredNorm();
-          if (d < best) {
-            best = d;
-            out = p;
-          }
-        }
-      }
+      for (int dz = -1; dz <= 1; ++dz)
+        if (dx != 0 || dy != 0 || dz != 0) visit(Voxel(dx, dy, dz));
   if (best == std::numeric_limits<float>::max()) return false;
   distance_m = std::sqrt(best);
   return true;

@@ -76,3 +76,25 @@ TEST(Run, BadInputNamesTheFolder) {
   }
   EXPECT_FALSE(fs::exists(tempPath("never")));
 }
+
+// Odd input: an empty scan in the middle of the log is skipped with a warning, not a crash; its
+// pose is predicted and its moving-flag file is empty.
+TEST(Run, EmptyFrameIsSkipped) {
+  const fs::path drive = tempPath("empty"), out = tempPath("empty_out");
+  sim::SimConfig c;
+  c.frames = 12;
+  c.camera = false;
+  c.world.seed = 4;
+  sim::simulate(c, drive);
+  { std::ofstream(drive / "velodyne_points/data/0000000006.bin", std::ios::trunc); }
+  fs::remove(drive / "gt/labels/0000000006.label");
+  pipeline::runPipeline(drive, out, {});
+  const auto poses = io::readKittiPoses(out / "poses/odometry.txt");
+  const auto gt = io::readKittiPoses(drive / "gt/poses.txt");
+  ASSERT_EQ(poses.size(), 12u);
+  EXPECT_LT((poses[6].translation() - gt[6].translation()).norm(), 0.2);  // predicted
+  EXPECT_LT((poses[11].translation() - gt[11].translation()).norm(), 0.2);
+  EXPECT_EQ(fs::file_size(out / "mos_init/0000000006.label"), 0u);
+  fs::remove_all(drive);
+  fs::remove_all(out);
+}

@@ -81,6 +81,20 @@ Eigen::Isometry3d Odometry::predictedDelta(const FrameInput& frame, bool& used_i
   return delta;
 }
 
+Eigen::Isometry3d Odometry::skipFrame(double t_frame_s, double period_s) {
+  FrameInput frame;
+  frame.period_s = period_s;
+  bool used_imu = false;
+  const Eigen::Isometry3d delta = predictedDelta(frame, used_imu);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  if (!poses_.empty())
+    pose = poses_.back() * core::interpolate(Eigen::Isometry3d::Identity(), delta,
+                                             (t_frame_s - frame_times_.back()) / period_s);
+  poses_.push_back(pose);
+  frame_times_.push_back(t_frame_s);
+  return pose;
+}
+
 FrameResult Odometry::registerFrame(const FrameInput& frame) {
   FrameResult out;
   bool used_imu = false;

@@ -51,6 +51,9 @@ class Odometry {
   // IMU samples (IMU frame) and the IMU -> LiDAR transform; used for the rotation prior.
   void setImu(std::vector<core::ImuSample> imu, const Eigen::Isometry3d& T_lidar_imu);
   FrameResult registerFrame(const FrameInput& frame);
+  // A frame without usable points (unreadable or empty): its pose is the constant-velocity
+  // prediction and the map is left as it is.
+  Eigen::Isometry3d skipFrame(double t_frame_s, double period_s);
   const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
   const core::VoxelHashMap& localMap() const { return map_; }
 

@@ -6,6 +6,7 @@
 #include <deque>
 
 #include "unilips/core/se3.hpp"
+#include "unilips/io/error.hpp"
 #include "unilips/odometry/deskew.hpp"
 
 namespace unilips::pipeline {
@@ -34,7 +35,12 @@ odometry::FrameInput frameTiming(const io::Sequence& seq, std::size_t i) {
 
 core::PointCloud deskewedScan(const io::Sequence& seq, std::size_t i,
                               const std::vector<Eigen::Isometry3d>& poses) {
-  core::PointCloud cloud = seq.scan(i);
+  core::PointCloud cloud;
+  try {
+    cloud = seq.scan(i);
+  } catch (const io::InputError&) {
+    return cloud;  // skipped by the odometry already (with a warning): no points
+  }
   const odometry::FrameInput t = frameTiming(seq, i);
   const std::size_t a = i > 0 ? i - 1 : i, b = i + 1 < poses.size() ? i + 1 : i;
   if (a == b) return cloud;
@@ -56,8 +62,18 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq,
   const int n = static_cast<int>(seq.numFrames());
   int with_imu = 0;
   for (int i = 0; i < n; ++i) {
-    const core::PointCloud cloud = seq.scan(i);
     odometry::FrameInput in = frameTiming(seq, i);
+    core::PointCloud cloud;
+    try {
+      cloud = seq.scan(i);
+    } catch (const io::InputError& e) {
+      // Documented policy: an unreadable or empty scan is skipped with a warning; its pose is
+      // predicted and it gets no moving flags.
+      spdlog::warn("skipping frame {}: {}", seq.frameName(i), e.what());
+      poses.push_back(odo.skipFrame(in.t_start_s + in.t_ref_s, in.period_s));
+      if (progress) progress("odometry", i + 1, n);
+      continue;
+    }
     in.cloud = &cloud;
     const odometry::FrameResult r = odo.registerFrame(in);
     with_imu += r.used_imu;

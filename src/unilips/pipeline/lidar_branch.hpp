@@ -2,6 +2,11 @@
 // The LiDAR branch over a sequence (§3.1): f_pose odometry, then f_mos initial moving flags on
 // scans deskewed with the odometry's own velocity. Scans are read frame by frame; only the
 // f_mos window (2 * window + 1 scans) is held in memory.
+//
+// Odd input: without an IMU (or where its samples do not cover a sweep, with a warning) the
+// constant-velocity model alone is used; a scan that cannot be read or is empty is skipped with
+// a warning, its pose predicted and its moving flags empty; a sudden jump in the log (missing
+// frames) is bridged by scaling the constant-velocity prediction to the time gap.
 #include <Eigen/Geometry>
 #include <functional>
 #include <string>

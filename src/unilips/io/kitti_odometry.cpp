@@ -10,17 +10,6 @@
 namespace unilips::io {
 namespace fs = std::filesystem;
 
-namespace {
-
-void checkIndex(std::size_t i, std::size_t n, const char* what) {
-  if (i >= n) {
-    throw std::out_of_range(std::string(what) + " index " + std::to_string(i) + " out of range (" +
-                            std::to_string(n) + ")");
-  }
-}
-
-}  // namespace
-
 KittiOdometrySequence::KittiOdometrySequence(const fs::path& seq_dir) : root_(seq_dir) {
   if (!root_.has_filename()) root_ = root_.parent_path();
   scans_ = sortedFiles(root_ / "velodyne", ".bin");

@@ -16,13 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void checkIndex(std::size_t i, std::size_t n, const char* what) {
-  if (i >= n) {
-    throw std::out_of_range(std::string(what) + " index " + std::to_string(i) + " out of range (" +
-                            std::to_string(n) + ")");
-  }
-}
-
 std::vector<double> readFrameTimes(const fs::path& file, std::size_t frames) {
   std::vector<double> t = readTimestamps(file);
   if (t.size() != frames) {

@@ -1,6 +1,8 @@
 #include "unilips/io/sequence.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <cmath>
 #include <numbers>
 
@@ -9,6 +11,14 @@
 #include "unilips/io/kitti_raw.hpp"
 
 namespace unilips::io {
+
+void checkIndex(std::size_t i, std::size_t n, const char* what) {
+  if (i >= n) {
+    throw std::out_of_range(std::string(what) + " index " + std::to_string(i) + " out of range (" +
+                            std::to_string(n) + ")");
+  }
+}
+
 namespace fs = std::filesystem;
 
 std::unique_ptr<Sequence> openSequence(const fs::path& dir) {

@@ -54,6 +54,9 @@ std::unique_ptr<Sequence> openSequence(const std::filesystem::path& dir);
 //   t = (pi - atan2(y, x)) / (2 pi) * duration, clamped to [0, duration].
 void sweepPointTimes(core::PointCloud& cloud, double duration_s);
 
+// Throws std::out_of_range ("<what> index i out of range (n)") when i >= n.
+void checkIndex(std::size_t i, std::size_t n, const char* what);
+
 // Regular files in dir whose name ends with ext (e.g. ".bin"), sorted by name. Empty when dir
 // does not exist.
 std::vector<std::filesystem::path> sortedFiles(const std::filesystem::path& dir,

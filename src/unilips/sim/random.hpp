@@ -3,6 +3,7 @@
 // identical whatever the thread partition.
 #include <cmath>
 #include <cstdint>
+#include <random>
 
 namespace unilips::sim {
 
@@ -24,5 +25,10 @@ struct CounterRng {
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
   }
 };
+
+// Uniform sample in [a, b) from a sequential generator (world building).
+inline float uniformIn(std::mt19937_64& rng, float a, float b) {
+  return std::uniform_real_distribution<float>(a, b)(rng);
+}
 
 }  // namespace unilips::sim

@@ -3,56 +3,51 @@
 #include <cmath>
 
 #include "unilips/core/labels.hpp"
+#include "unilips/sim/random.hpp"
 #include "unilips/sim/world.hpp"
 
 namespace unilips::sim {
 namespace lbl = core::label;
 namespace {
 
-SurfaceTag tagOf(uint16_t label) {
-  return {label, 0, materialFor(label)};
-}
-float uni(std::mt19937_64& rng, float a, float b) {
-  return std::uniform_real_distribution<float>(a, b)(rng);
-}
 
 }  // namespace
 
 void addTree(Mesh& m, const Eigen::Vector3f& base, float scale, std::mt19937_64& rng) {
-  const float trunk_h = scale * uni(rng, 2.2f, 3.2f);
-  addCylinder(m, base, scale * uni(rng, 0.12f, 0.22f), trunk_h + 0.8f * scale, 8,
-              tagOf(lbl::kTrunk));
-  const float r = scale * uni(rng, 1.8f, 2.8f);
-  const Eigen::Vector3f radii(r, r, r * uni(rng, 0.8f, 1.1f));
+  const float trunk_h = scale * uniformIn(rng, 2.2f, 3.2f);
+  addCylinder(m, base, scale * uniformIn(rng, 0.12f, 0.22f), trunk_h + 0.8f * scale, 8,
+              surfaceTag(lbl::kTrunk));
+  const float r = scale * uniformIn(rng, 1.8f, 2.8f);
+  const Eigen::Vector3f radii(r, r, r * uniformIn(rng, 0.8f, 1.1f));
   // About 25 leaves per cubic metre of crown: dense enough to look solid from afar, porous
   // enough for part of the beams to pass and hit what stands behind.
   const int leaves = static_cast<int>(25.f * 4.19f * radii.prod() / 3.f);
   addFoliage(m, base + Eigen::Vector3f(0, 0, trunk_h + radii.z()), radii, leaves, 0.35f,
-             tagOf(lbl::kVegetation), rng);
+             surfaceTag(lbl::kVegetation), rng);
 }
 
 void addBush(Mesh& m, const Eigen::Vector3f& base, float radius_m, std::mt19937_64& rng) {
   const Eigen::Vector3f radii(radius_m, radius_m, 0.6f * radius_m);
   const int leaves = static_cast<int>(40.f * 4.19f * radii.prod() / 3.f);
   addFoliage(m, base + Eigen::Vector3f(0, 0, radii.z()), radii, leaves, 0.3f,
-             tagOf(lbl::kVegetation), rng);
+             surfaceTag(lbl::kVegetation), rng);
 }
 
 void addStreetLight(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {
-  addCylinder(m, base, 0.09f, 7.0f, 6, tagOf(lbl::kPole));
+  addCylinder(m, base, 0.09f, 7.0f, 6, surfaceTag(lbl::kPole));
   const Eigen::Vector3f arm =
       base + Eigen::Vector3f(std::cos(yaw_rad), std::sin(yaw_rad), 0) * 0.9f;
-  addBox(m, arm + Eigen::Vector3f(0, 0, 6.9f), {1.8f, 0.12f, 0.1f}, yaw_rad, tagOf(lbl::kPole));
+  addBox(m, arm + Eigen::Vector3f(0, 0, 6.9f), {1.8f, 0.12f, 0.1f}, yaw_rad, surfaceTag(lbl::kPole));
 }
 
 void addTrafficSign(Mesh& m, const Eigen::Vector3f& base, float yaw_rad, std::mt19937_64& rng) {
-  const float h = uni(rng, 2.0f, 2.6f);
-  addCylinder(m, base, 0.04f, h, 6, tagOf(lbl::kPole));
-  const float side = uni(rng, 0.55f, 0.8f);
+  const float h = uniformIn(rng, 2.0f, 2.6f);
+  addCylinder(m, base, 0.04f, h, 6, surfaceTag(lbl::kPole));
+  const float side = uniformIn(rng, 0.55f, 0.8f);
   // Plate: thin box whose normal points along yaw, just in front of the pole.
   const Eigen::Vector3f off = Eigen::Vector3f(std::cos(yaw_rad), std::sin(yaw_rad), 0) * 0.06f;
   addBox(m, base + off + Eigen::Vector3f(0, 0, h), {0.03f, side, side}, yaw_rad,
-         tagOf(lbl::kTrafficSign));
+         surfaceTag(lbl::kTrafficSign));
 }
 
 void addFence(Mesh& m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float height_m,
@@ -61,7 +56,7 @@ void addFence(Mesh& m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float
   const float len = d.head<2>().norm();
   if (len < 0.5f) return;
   const float yaw = std::atan2(d.y(), d.x());
-  const SurfaceTag tag = tagOf(lbl::kFence);
+  const SurfaceTag tag = surfaceTag(lbl::kFence);
   const int posts = static_cast<int>(len / 2.5f) + 1;
   for (int k = 0; k <= posts; ++k)
     addBox(m, a + d * (static_cast<float>(k) / posts), {0.08f, 0.08f, height_m}, yaw, tag);
@@ -75,7 +70,7 @@ void addFence(Mesh& m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, float
 
 void addBuilding(Mesh& m, const Eigen::Vector3f& base, const Eigen::Vector3f& size_lwh,
                  float yaw_rad) {
-  const SurfaceTag tag = tagOf(lbl::kBuilding);
+  const SurfaceTag tag = surfaceTag(lbl::kBuilding);
   const float l = size_lwh.x(), w = size_lwh.y(), h = size_lwh.z();
   addBox(m, base, {l - 0.3f, w - 0.3f, 3.2f}, yaw_rad, tag);
   addBox(m, base + Eigen::Vector3f(0, 0, 3.2f), {l, w, h - 3.2f}, yaw_rad, tag, true);
@@ -102,7 +97,7 @@ void addBuilding(Mesh& m, const Eigen::Vector3f& base, const Eigen::Vector3f& si
 }
 
 void addShelter(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {
-  const SurfaceTag tag = tagOf(lbl::kOtherStructure);
+  const SurfaceTag tag = surfaceTag(lbl::kOtherStructure);
   const float c = std::cos(yaw_rad), s = std::sin(yaw_rad);
   for (float lx : {-1.4f, 1.4f})
     addBox(m, base + Eigen::Vector3f(c * lx, s * lx, 0), {0.1f, 1.4f, 2.4f}, yaw_rad, tag);
@@ -111,8 +106,8 @@ void addShelter(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {
 }
 
 void addBin(Mesh& m, const Eigen::Vector3f& base, std::mt19937_64& rng) {
-  addBox(m, base, {uni(rng, 0.5f, 0.9f), uni(rng, 0.5f, 0.8f), uni(rng, 0.8f, 1.3f)},
-         uni(rng, 0.f, 3.14f), tagOf(lbl::kOtherObject));
+  addBox(m, base, {uniformIn(rng, 0.5f, 0.9f), uniformIn(rng, 0.5f, 0.8f), uniformIn(rng, 0.8f, 1.3f)},
+         uniformIn(rng, 0.f, 3.14f), surfaceTag(lbl::kOtherObject));
 }
 
 }  // namespace unilips::sim

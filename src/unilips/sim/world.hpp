@@ -22,6 +22,10 @@ struct Material {
 // Material table; index 0 is the default. materialFor(label) picks the usual one for a class.
 const std::vector<Material>& materials();
 uint8_t materialFor(uint16_t label);
+// The tag of a surface of class `label` with its usual material.
+inline SurfaceTag surfaceTag(uint16_t label, uint16_t instance = 0) {
+  return {label, instance, materialFor(label)};
+}
 
 struct WorldConfig {
   SceneKind scene = SceneKind::kUrban;

@@ -6,18 +6,13 @@
 #include "unilips/core/labels.hpp"
 #include "unilips/sim/street_furniture.hpp"
 #include "unilips/sim/traffic.hpp"
+#include "unilips/sim/random.hpp"
 #include "unilips/sim/world.hpp"
 
 namespace unilips::sim {
 namespace lbl = core::label;
 namespace {
 
-SurfaceTag tagOf(uint16_t label) {
-  return {label, 0, materialFor(label)};
-}
-float uni(std::mt19937_64& rng, float a, float b) {
-  return std::uniform_real_distribution<float>(a, b)(rng);
-}
 
 }  // namespace
 
@@ -39,18 +34,18 @@ World makeHighwayWorld(const WorldConfig& c) {
   const float road = 11.25f, shoulder = 13.75f, side = static_cast<float>(c.roi_m);
   for (float x = x0; x < x1; x += 100) {
     const float xe = std::min(x + 100, x1);
-    addGroundPatch(m, x, -shoulder, xe, shoulder, 0, 1.5f, 0.01f, tagOf(lbl::kRoad), rng);
+    addGroundPatch(m, x, -shoulder, xe, shoulder, 0, 1.5f, 0.01f, surfaceTag(lbl::kRoad), rng);
     for (float s : {-1.f, 1.f}) {
       addGroundPatch(m, x, s < 0 ? -side : shoulder, xe, s < 0 ? -shoulder : side, -0.1f, 4.0f,
-                     0.15f, tagOf(lbl::kTerrain), rng);
+                     0.15f, surfaceTag(lbl::kTerrain), rng);
       for (float y : {3.75f, 7.5f})  // dashed lane dividers
         for (float a = x; a + 6 < xe; a += 18)
           addQuad(m, {a, s * y - 0.08f, 0.012f}, {a + 6, s * y - 0.08f, 0.012f},
                   {a + 6, s * y + 0.08f, 0.012f}, {a, s * y + 0.08f, 0.012f},
-                  tagOf(lbl::kLaneMarking));
+                  surfaceTag(lbl::kLaneMarking));
       addQuad(m, {x, s * road - 0.1f, 0.012f}, {xe, s * road - 0.1f, 0.012f},
               {xe, s * road + 0.1f, 0.012f}, {x, s * road + 0.1f, 0.012f},
-              tagOf(lbl::kLaneMarking));
+              surfaceTag(lbl::kLaneMarking));
       addFence(m, {x, s * (shoulder + 0.3f), 0}, {xe, s * (shoulder + 0.3f), 0}, 0.8f, true);
     }
     addFence(m, {x, 0, 0}, {xe, 0, 0}, 0.9f, true);  // median guard rail
@@ -60,23 +55,23 @@ World makeHighwayWorld(const WorldConfig& c) {
       addStreetLight(m, {x, s * (shoulder + 1.2f), 0}, s < 0 ? M_PI / 2 : -M_PI / 2);
   }
   for (float x = x0 + 150; x < x1; x += 350) {  // gantry with signs over the ego carriageway
-    for (float y : {-shoulder - 1, 1.f}) addCylinder(m, {x, y, 0}, 0.25f, 7, 8, tagOf(lbl::kPole));
-    addBox(m, {x, -shoulder / 2, 6.5f}, {0.4f, shoulder + 2, 0.5f}, 0, tagOf(lbl::kPole));
+    for (float y : {-shoulder - 1, 1.f}) addCylinder(m, {x, y, 0}, 0.25f, 7, 8, surfaceTag(lbl::kPole));
+    addBox(m, {x, -shoulder / 2, 6.5f}, {0.4f, shoulder + 2, 0.5f}, 0, surfaceTag(lbl::kPole));
     for (float y : {-2.f, -6.f, -10.f})
-      addBox(m, {x - 0.3f, y, 4.8f}, {0.05f, 3.2f, 1.7f}, 0, tagOf(lbl::kTrafficSign));
+      addBox(m, {x - 0.3f, y, 4.8f}, {0.05f, 3.2f, 1.7f}, 0, surfaceTag(lbl::kTrafficSign));
   }
   for (float s : {-1.f, 1.f}) {
-    for (float x = x0; x < x1; x += uni(rng, 6, 16)) {
-      const float y = s * uni(rng, 18, 45);
-      if (uni(rng, 0, 1) < 0.65f)
-        addTree(m, {x, y, -0.1f}, uni(rng, 1.0f, 1.8f), rng);
+    for (float x = x0; x < x1; x += uniformIn(rng, 6, 16)) {
+      const float y = s * uniformIn(rng, 18, 45);
+      if (uniformIn(rng, 0, 1) < 0.65f)
+        addTree(m, {x, y, -0.1f}, uniformIn(rng, 1.0f, 1.8f), rng);
       else
-        addBush(m, {x, y, -0.1f}, uni(rng, 0.8f, 2.0f), rng);
+        addBush(m, {x, y, -0.1f}, uniformIn(rng, 0.8f, 2.0f), rng);
     }
-    for (float x = x0; x < x1; x += uni(rng, 80, 200))
-      addBuilding(m, {x, s * uni(rng, 70, 140), -0.1f},
-                  {uni(rng, 15, 40), uni(rng, 12, 30), uni(rng, 6, 18)}, uni(rng, -0.2f, 0.2f));
-    for (float x = x0; x < x1; x += uni(rng, 120, 300))
+    for (float x = x0; x < x1; x += uniformIn(rng, 80, 200))
+      addBuilding(m, {x, s * uniformIn(rng, 70, 140), -0.1f},
+                  {uniformIn(rng, 15, 40), uniformIn(rng, 12, 30), uniformIn(rng, 6, 18)}, uniformIn(rng, -0.2f, 0.2f));
+    for (float x = x0; x < x1; x += uniformIn(rng, 120, 300))
       addTrafficSign(m, {x, s * (shoulder + 2.0f), 0}, s < 0 ? 0.f : static_cast<float>(M_PI), rng);
   }
   InstanceCounter ids;

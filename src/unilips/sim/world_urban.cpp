@@ -7,6 +7,7 @@
 #include "unilips/core/labels.hpp"
 #include "unilips/sim/street_furniture.hpp"
 #include "unilips/sim/traffic.hpp"
+#include "unilips/sim/random.hpp"
 #include "unilips/sim/world.hpp"
 
 namespace unilips::sim {
@@ -21,12 +22,6 @@ constexpr double kEgoLane = 1.75;  // the ego drives the inner lane; traffic the
 constexpr float kParkedShare =
     0.45f;  // occupied parking slots  // the ego drives in the outer lane; traffic uses the inner
 
-SurfaceTag tagOf(uint16_t label, uint16_t instance = 0) {
-  return {label, instance, materialFor(label)};
-}
-float uni(std::mt19937_64& rng, float a, float b) {
-  return std::uniform_real_distribution<float>(a, b)(rng);
-}
 Eigen::Vector2d rightOf(const Eigen::Vector2d& d) {
   return {d.y(), -d.x()};
 }
@@ -103,39 +98,39 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
     return axis == 0 ? Eigen::Vector3f(a, fixed + o, z) : Eigen::Vector3f(fixed + o, a, z);
   };
   const float yaw_axis = axis == 0 ? 0.f : static_cast<float>(M_PI / 2);
-  rect(-kRoadHalf, kRoadHalf, 0, 1.0f, kRoadBump, tagOf(lbl::kRoad), camber);
+  rect(-kRoadHalf, kRoadHalf, 0, 1.0f, kRoadBump, surfaceTag(lbl::kRoad), camber);
   const float walk0 = axis == 0 ? a0 : a0 + (kWalkHalf - kParkHalf);
   const float walk1 = axis == 0 ? a1 : a1 - (kWalkHalf - kParkHalf);
   for (float side : {-1.f, 1.f}) {
     rect(side < 0 ? -kParkHalf : kRoadHalf, side < 0 ? -kRoadHalf : kParkHalf, 0, 1.25f, 0.01f,
-         tagOf(lbl::kParking));
+         surfaceTag(lbl::kParking));
     if (axis == 0)
       addGroundPatch(m, walk0, fixed + (side < 0 ? -kWalkHalf : kParkHalf), walk1,
                      fixed + (side < 0 ? -kParkHalf : kWalkHalf), kCurbH, 1.5f, 0.01f,
-                     tagOf(lbl::kSidewalk), rng);
+                     surfaceTag(lbl::kSidewalk), rng);
     else
       addGroundPatch(m, fixed + (side < 0 ? -kWalkHalf : kParkHalf), walk0,
                      fixed + (side < 0 ? -kParkHalf : kWalkHalf), walk1, kCurbH, 1.5f, 0.01f,
-                     tagOf(lbl::kSidewalk), rng);
+                     surfaceTag(lbl::kSidewalk), rng);
     // Curb face.
     addQuad(m, at(a0, side * kParkHalf), at(a1, side * kParkHalf), at(a1, side * kParkHalf, kCurbH),
-            at(a0, side * kParkHalf, kCurbH), tagOf(lbl::kSidewalk));
+            at(a0, side * kParkHalf, kCurbH), surfaceTag(lbl::kSidewalk));
     // Lane divider, dashed 3 m every 9 m; centre line solid.
     for (float a = a0 + 2; a + 3 < a1; a += 9)
       addQuad(m, at(a, side * kLaneW - 0.06f, paint(a, side * kLaneW)),
               at(a + 3, side * kLaneW - 0.06f, paint(a + 3, side * kLaneW)),
               at(a + 3, side * kLaneW + 0.06f, paint(a + 3, side * kLaneW)),
               at(a, side * kLaneW + 0.06f, paint(a, side * kLaneW)),
-              tagOf(lbl::kLaneMarking));
+              surfaceTag(lbl::kLaneMarking));
     // Parked cars along the parking lane, dense as along a real curb.
-    for (float a = a0 + 6; a + 5 < a1; a += uni(rng, 5.6f, 7.0f)) {
-      if (uni(rng, 0, 1) > kParkedShare) continue;
+    for (float a = a0 + 6; a + 5 < a1; a += uniformIn(rng, 5.6f, 7.0f)) {
+      if (uniformIn(rng, 0, 1) > kParkedShare) continue;
       const uint16_t id = ids.take();
       Trajectory parked;
       parked.path = Path::line(at(a, side * 8.25f).head<2>().cast<double>(),
-                               yaw_axis + (side > 0 ? M_PI : 0) + uni(rng, -0.05f, 0.05f), 1.0);
+                               yaw_axis + (side > 0 ? M_PI : 0) + uniformIn(rng, -0.05f, 0.05f), 1.0);
       parked.speed_m_s = 0;
-      Actor car = makeActor(id, uni(rng, 0, 1) < 0.06f ? lbl::kTruck : lbl::kCar, parked, rng);
+      Actor car = makeActor(id, uniformIn(rng, 0, 1) < 0.06f ? lbl::kTruck : lbl::kCar, parked, rng);
       if (car.label == lbl::kTruck) car.size_lwh = {5.5f, 2.1f, 2.4f};  // delivery van
       Mesh body = car.label == lbl::kTruck ? carMesh(car.size_lwh, car.label, id) : car.mesh;
       const Eigen::Isometry3f T = car.trajectory.pose(0).cast<float>();
@@ -145,39 +140,39 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
       world.actors.push_back(std::move(car));
     }
     // Sidewalk furniture on the outer strip (pedestrians walk at 9.9..10.9).
-    for (float a = a0 + uni(rng, 2, 8); a < a1 - 2; a += uni(rng, 8, 14))
-      if (uni(rng, 0, 1) < 0.7f) addTree(m, at(a, side * 12.3f, kCurbH), uni(rng, 0.8f, 1.2f), rng);
+    for (float a = a0 + uniformIn(rng, 2, 8); a < a1 - 2; a += uniformIn(rng, 8, 14))
+      if (uniformIn(rng, 0, 1) < 0.7f) addTree(m, at(a, side * 12.3f, kCurbH), uniformIn(rng, 0.8f, 1.2f), rng);
     for (float a = a0 + 4; a < a1 - 2; a += 30)
       addStreetLight(m, at(a + 1.5f, side * 12.6f, kCurbH),
                      yaw_axis + (side > 0 ? -M_PI / 2 : M_PI / 2));
-    if (uni(rng, 0, 1) < 0.6f)
+    if (uniformIn(rng, 0, 1) < 0.6f)
       addTrafficSign(m, at(side > 0 ? a0 + 2.5f : a1 - 2.5f, side * 12.7f, kCurbH),
                      yaw_axis + (side > 0 ? 0.f : static_cast<float>(M_PI)), rng);
-    if (uni(rng, 0, 1) < 0.5f) addBin(m, at(uni(rng, a0 + 5, a1 - 5), side * 12.6f, kCurbH), rng);
-    if (uni(rng, 0, 1) < 0.15f) addShelter(m, at((a0 + a1) / 2, side * 12.2f, kCurbH), yaw_axis);
+    if (uniformIn(rng, 0, 1) < 0.5f) addBin(m, at(uniformIn(rng, a0 + 5, a1 - 5), side * 12.6f, kCurbH), rng);
+    if (uniformIn(rng, 0, 1) < 0.15f) addShelter(m, at((a0 + a1) / 2, side * 12.2f, kCurbH), yaw_axis);
   }
   // Centre line in 2 m pieces following the crown.
   for (float a = a0; a < a1 - 0.1f; a += 2.f) {
     const float b = std::min(a + 2.f, a1);
     addQuad(m, at(a, -0.08f, paint(a, 0)), at(b, -0.08f, paint(b, 0)), at(b, 0.08f, paint(b, 0)),
-            at(a, 0.08f, paint(a, 0)), tagOf(lbl::kLaneMarking));
+            at(a, 0.08f, paint(a, 0)), surfaceTag(lbl::kLaneMarking));
   }
 }
 
 // Block interior [x0,x1]x[y0,y1]: built-up, park or plaza.
 void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& rng) {
-  const float kind = uni(rng, 0, 1);
+  const float kind = uniformIn(rng, 0, 1);
   const bool plaza = kind > 0.9f, park = kind > 0.72f && !plaza;
   addGroundPatch(m, x0, y0, x1, y1, kCurbH, 2.0f, plaza ? 0.01f : 0.05f,
-                 tagOf(plaza ? lbl::kOtherGround : lbl::kTerrain), rng);
+                 surfaceTag(plaza ? lbl::kOtherGround : lbl::kTerrain), rng);
   if (park || plaza) {
     const int n = static_cast<int>((x1 - x0) * (y1 - y0) / (plaza ? 300.f : 90.f));
     for (int k = 0; k < n; ++k) {
-      const Eigen::Vector3f p(uni(rng, x0 + 3, x1 - 3), uni(rng, y0 + 3, y1 - 3), kCurbH);
-      if (uni(rng, 0, 1) < 0.6f)
-        addTree(m, p, uni(rng, 0.9f, 1.5f), rng);
+      const Eigen::Vector3f p(uniformIn(rng, x0 + 3, x1 - 3), uniformIn(rng, y0 + 3, y1 - 3), kCurbH);
+      if (uniformIn(rng, 0, 1) < 0.6f)
+        addTree(m, p, uniformIn(rng, 0.9f, 1.5f), rng);
       else
-        addBush(m, p, uni(rng, 0.6f, 1.5f), rng);
+        addBush(m, p, uniformIn(rng, 0.6f, 1.5f), rng);
     }
     if (plaza) addShelter(m, {(x0 + x1) / 2, (y0 + y1) / 2, kCurbH}, 0);
     if (park)
@@ -191,17 +186,17 @@ void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& 
     const Eigen::Vector2f a = corners[e], b = corners[(e + 1) % 4];
     const Eigen::Vector2f d = (b - a).normalized(), in(-d.y(), d.x());
     const float len = (b - a).norm(), yaw = std::atan2(d.y(), d.x());
-    for (float s = uni(rng, 0, 4); s < len - 6;) {
-      const float w = std::min(uni(rng, 8, 26), len - s), depth = uni(rng, 10, max_depth);
-      const float setback = uni(rng, 1.f, 9.f);  // front yards
+    for (float s = uniformIn(rng, 0, 4); s < len - 6;) {
+      const float w = std::min(uniformIn(rng, 8, 26), len - s), depth = uniformIn(rng, 10, max_depth);
+      const float setback = uniformIn(rng, 1.f, 9.f);  // front yards
       const Eigen::Vector2f c = a + d * (s + w / 2) + in * (setback + depth / 2);
-      addBuilding(m, {c.x(), c.y(), kCurbH}, {w, depth, uni(rng, 6, 22)}, yaw);
+      addBuilding(m, {c.x(), c.y(), kCurbH}, {w, depth, uniformIn(rng, 6, 22)}, yaw);
       s += w;
-      const float gap = uni(rng, 1.5f, 7.f);
+      const float gap = uniformIn(rng, 1.5f, 7.f);
       const Eigen::Vector2f g0 = a + d * s + in * 0.4f,
                             g1 = a + d * std::min(s + gap, len) + in * 0.4f;
-      if (uni(rng, 0, 1) < 0.5f)
-        addFence(m, {g0.x(), g0.y(), kCurbH}, {g1.x(), g1.y(), kCurbH}, uni(rng, 1.2f, 2.f), false);
+      if (uniformIn(rng, 0, 1) < 0.5f)
+        addFence(m, {g0.x(), g0.y(), kCurbH}, {g1.x(), g1.y(), kCurbH}, uniformIn(rng, 1.2f, 2.f), false);
       else if (gap > 2.5f)
         addBush(m, {(g0.x() + g1.x()) / 2, (g0.y() + g1.y()) / 2, kCurbH}, 1.0f, rng);
       s += gap;
@@ -249,7 +244,7 @@ World makeUrbanWorld(const WorldConfig& c) {
       const float X = static_cast<float>(i * B), Y = static_cast<float>(j * B);
       if (near(X, Y, B)) {  // intersection
         addGroundPatch(m, X - kParkHalf, Y - kParkHalf, X + kParkHalf, Y + kParkHalf, 0, 1.0f,
-                       0.01f, tagOf(lbl::kRoad), rng);
+                       0.01f, surfaceTag(lbl::kRoad), rng);
       }
       if (near(X + half, Y, half))
         addStreetSegment(m, 0, Y, X + kParkHalf, X + B - kParkHalf, rng, ids, world);

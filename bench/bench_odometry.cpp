@@ -8,12 +8,13 @@
 #include "unilips/io/sequence.hpp"
 #include "unilips/odometry/deskew.hpp"
 #include "unilips/odometry/odometry.hpp"
+#include "unilips/sim/simulator.hpp"
 
 using namespace unilips;
 
 namespace {
-const std::filesystem::path kDrive = std::filesystem::path(UNILIPS_DATA_DIR) /
-                                     "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
+const std::filesystem::path kDrive =
+    std::filesystem::path(UNILIPS_DATA_DIR) / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
 
 odometry::FrameInput inputFor(const io::Sequence& seq, std::size_t i, const core::PointCloud& c) {
   const auto sweep = *seq.sweepTimes(i);
@@ -36,11 +37,34 @@ static void BM_OdometryKitti40Frames(benchmark::State& state) {
   const double frames = static_cast<double>(seq->numFrames() * state.iterations());
   state.counters["icp_iterations"] = iterations / frames;
   state.counters["correspondences"] = correspondences / frames;
-  state.counters["frames_per_s"] =
-      benchmark::Counter(static_cast<double>(seq->numFrames() * state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(seq->numFrames() * state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_OdometryKitti40Frames)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+// 100 simulated urban frames (LiDAR only), simulated once before timing.
+static void BM_OdometrySim100Frames(benchmark::State& state) {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / "unilips_bench_odometry_sim";
+    sim::SimConfig c;
+    c.frames = 100;
+    c.camera = false;
+    c.overwrite = true;
+    sim::simulate(c, d);
+    return d;
+  }();
+  const auto seq = io::openSequence(dir);
+  for (auto _ : state) {
+    odometry::Odometry odo;
+    for (std::size_t i = 0; i < seq->numFrames(); ++i) {
+      const core::PointCloud cloud = seq->scan(i);
+      benchmark::DoNotOptimize(odo.registerFrame(inputFor(*seq, i, cloud)));
+    }
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(seq->numFrames() * state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OdometrySim100Frames)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 static void BM_ReadScan(benchmark::State& state) {
   const auto seq = io::openSequence(kDrive);

@@ -77,14 +77,23 @@ int main(int argc, char** argv) {
 
   std::string run_input, run_out;
   pipeline::RunConfig run_config;
-  auto* run = app.add_subcommand("run", "Run the pipeline stages on a log (so far: odometry, initial moving-object flags)");
-  run->add_option("--input", run_input, "KITTI raw drive, KITTI odometry sequence or simulator output")->required();
+  auto* run = app.add_subcommand(
+      "run", "Run the pipeline stages on a log (so far: odometry, initial moving-object flags)");
+  run->add_option("--input", run_input,
+                  "KITTI raw drive, KITTI odometry sequence or simulator output")
+      ->required();
   run->add_option("--out", run_out, "Output folder")->required();
-  run->add_flag("--no-imu", [&](int64_t) { run_config.lidar.use_imu = false; }, "Ignore the IMU");
-  run->add_option("--max-range", run_config.lidar.odometry.max_range_m, "Odometry max range, m")->capture_default_str();
-  run->add_option("--voxel", run_config.lidar.odometry.voxel_m, "Odometry map voxel, m")->capture_default_str();
-  run->add_option("--mos-window", run_config.lidar.mos.window, "f_mos neighbouring scans on each side")->capture_default_str();
-  run->add_flag("--overwrite", run_config.overwrite, "Replace OUT if it is an earlier run's output");
+  run->add_flag(
+      "--no-imu", [&](int64_t) { run_config.lidar.use_imu = false; }, "Ignore the IMU");
+  run->add_option("--max-range", run_config.lidar.odometry.max_range_m, "Odometry max range, m")
+      ->capture_default_str();
+  run->add_option("--voxel", run_config.lidar.odometry.voxel_m, "Odometry map voxel, m")
+      ->capture_default_str();
+  run->add_option("--mos-window", run_config.lidar.mos.window,
+                  "f_mos neighbouring scans on each side")
+      ->capture_default_str();
+  run->add_flag("--overwrite", run_config.overwrite,
+                "Replace OUT if it is an earlier run's output");
 
   std::string demo_out = "unilips_demo";
   int demo_frames = 100;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "unilips/io/label_file.hpp"
+#include "unilips/io/ply.hpp"
 #include "unilips/io/poses_file.hpp"
 #include "unilips/io/sequence.hpp"
 #include "unilips/pipeline/run.hpp"
@@ -42,9 +43,14 @@ TEST(Run, SimulatedDriveWritesPosesMovingFlagsAndMetrics) {
   const auto flags = io::readLabels(out / "mos_init/0000000012.label", seq->scan(12).size());
   for (uint32_t w : flags) ASSERT_TRUE(w == 9 || w == 251) << w;
   const auto m = readJson(out / "metrics.json");
-  for (const char* key : {"odometry.t_rel_pct", "odometry.ate_m", "mos_init.iou",
-                          "runtime.odometry_s", "runtime.mos_init_s"})
+  for (const char* key :
+       {"odometry.t_rel_pct", "odometry.ate_m", "mos_init.iou", "map.sa", "map.da", "mapping.ate_m",
+        "runtime.odometry_s", "runtime.mos_init_s", "runtime.mapping_s"})
     ASSERT_TRUE(m.contains(key)) << key;
+  EXPECT_EQ(io::readKittiPoses(out / "poses/refined.txt").size(), 25u);
+  EXPECT_LE(m["mapping.ate_m"].get<double>(), 0.5);
+  EXPECT_GE(m["map.sa"].get<double>(), 95.0);  // parked cars and the background stay in M
+  EXPECT_GT(fs::file_size(out / "map/static.ply"), 1000u);
   EXPECT_LE(m["odometry.t_rel_pct"].get<double>(), 1.0);
   EXPECT_LE(m["odometry.ate_m"].get<double>(), 0.5);
   EXPECT_GE(m["mos_init.iou"].get<double>(), 50.0);
@@ -57,7 +63,8 @@ TEST(Run, SimulatedDriveWritesPosesMovingFlagsAndMetrics) {
 }
 
 TEST(Run, RealKittiRawDrive) {
-  const fs::path drive = fs::path(UNILIPS_DATA_DIR) / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
+  const fs::path drive =
+      fs::path(UNILIPS_DATA_DIR) / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
   const fs::path out = tempPath("kitti");
   pipeline::runPipeline(drive, out, {});
   const auto m = readJson(out / "metrics.json");

@@ -53,9 +53,8 @@ core::PointCloud deskewedScan(const io::Sequence& seq, std::size_t i,
   return cloud;
 }
 
-std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq,
-                                           const LidarBranchConfig& config, int* frames_with_imu,
-                                           const Progress& progress) {
+std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq, const LidarBranchConfig& config,
+                                           int* frames_with_imu, const Progress& progress) {
   odometry::Odometry odo(config.odometry);
   if (config.use_imu && !seq.imu().empty()) odo.setImu(seq.imu(), seq.T_lidar_imu());
   std::vector<Eigen::Isometry3d> poses;
@@ -83,7 +82,8 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq,
   if (config.use_imu && !seq.imu().empty() && with_imu < n)
     spdlog::warn("{}: the IMU covers {} of {} sweeps; the others use constant velocity only",
                  seq.root().string(), with_imu, n);
-  const Eigen::Isometry3d T0inv = poses.empty() ? Eigen::Isometry3d::Identity() : poses[0].inverse();
+  const Eigen::Isometry3d T0inv =
+      poses.empty() ? Eigen::Isometry3d::Identity() : poses[0].inverse();
   for (auto& p : poses) p = T0inv * p;
   if (frames_with_imu) *frames_with_imu = with_imu;
   return poses;
@@ -92,7 +92,8 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq,
 std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
                                          const std::vector<Eigen::Isometry3d>& poses,
                                          const dynamics::MosConfig& config,
-                                         const Progress& progress) {
+                                         const Progress& progress,
+                                         std::vector<std::vector<Eigen::Vector3f>>* deskewed) {
   struct Slot {
     core::PointCloud cloud;
     dynamics::RangeImage image;
@@ -102,6 +103,7 @@ std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
   std::deque<Slot> window;  // scans first..first + size - 1
   int first = 0;
   std::vector<std::vector<uint8_t>> flags(n);
+  if (deskewed) deskewed->assign(n, {});
   for (int i = 0; i < n; ++i) {
     // Slide: keep scans i - w .. i + w.
     while (first + static_cast<int>(window.size()) <= std::min(n - 1, i + w)) {
@@ -118,19 +120,20 @@ std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
     for (int k = first; k < first + static_cast<int>(window.size()); ++k)
       if (k != i) neighbours.push_back({&window[k - first].image, poses[k]});
     flags[i] = dynamics::segmentMoving(window[i - first].cloud, poses[i], neighbours, config);
+    if (deskewed) (*deskewed)[i] = window[i - first].cloud.xyz;
     if (progress) progress("mos", i + 1, n);
   }
   return flags;
 }
 
 LidarBranchResult runLidarBranch(const io::Sequence& seq, const LidarBranchConfig& config,
-                                 const Progress& progress) {
+                                 const Progress& progress, bool keep_scans) {
   LidarBranchResult r;
   auto t0 = std::chrono::steady_clock::now();
   r.poses = runOdometry(seq, config, &r.frames_with_imu, progress);
   r.odometry_s = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
-  r.moving = runMos(seq, r.poses, config.mos, progress);
+  r.moving = runMos(seq, r.poses, config.mos, progress, keep_scans ? &r.deskewed : nullptr);
   r.mos_s = secondsSince(t0);
   return r;
 }

@@ -29,8 +29,9 @@ struct LidarBranchConfig {
 struct LidarBranchResult {
   std::vector<Eigen::Isometry3d> poses;      // T_lidar0_lidar at the frame times (odometry)
   std::vector<std::vector<uint8_t>> moving;  // f_mos flag per point of every scan
-  int frames_with_imu = 0;                   // frames whose deskew/prior used the IMU
-  double odometry_s = 0, mos_s = 0;          // wall time
+  std::vector<std::vector<Eigen::Vector3f>> deskewed;  // scans at their frame time (if kept)
+  int frames_with_imu = 0;                             // frames whose deskew/prior used the IMU
+  double odometry_s = 0, mos_s = 0;                    // wall time
 };
 
 // Sweep timing of frame i: start (s, log clock), duration and the pose time within the sweep.
@@ -40,17 +41,18 @@ odometry::FrameInput frameTiming(const io::Sequence& seq, std::size_t i);
 core::PointCloud deskewedScan(const io::Sequence& seq, std::size_t i,
                               const std::vector<Eigen::Isometry3d>& poses);
 
-std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq,
-                                           const LidarBranchConfig& config,
+std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq, const LidarBranchConfig& config,
                                            int* frames_with_imu = nullptr,
                                            const Progress& progress = {});
 
-std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
-                                         const std::vector<Eigen::Isometry3d>& poses,
-                                         const dynamics::MosConfig& config,
-                                         const Progress& progress = {});
+// deskewed (optional) receives every scan's deskewed points, for the mapping stage.
+std::vector<std::vector<uint8_t>> runMos(
+    const io::Sequence& seq, const std::vector<Eigen::Isometry3d>& poses,
+    const dynamics::MosConfig& config, const Progress& progress = {},
+    std::vector<std::vector<Eigen::Vector3f>>* deskewed = nullptr);
 
+// keep_scans: fill result.deskewed (all scans in memory; the mapping stage needs them).
 LidarBranchResult runLidarBranch(const io::Sequence& seq, const LidarBranchConfig& config,
-                                 const Progress& progress = {});
+                                 const Progress& progress = {}, bool keep_scans = false);
 
 }  // namespace unilips::pipeline

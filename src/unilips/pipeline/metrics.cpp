@@ -32,6 +32,25 @@ Metrics lidarBranchMetrics(const io::Sequence& seq, const LidarBranchResult& r) 
   return m;
 }
 
+void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& r, Metrics& m) {
+  m["runtime.mapping_s"] = r.mapping_s;
+  m["runtime.static_map_s"] = r.map_s;
+  m["mapping.loops"] = static_cast<double>(r.refined.loops.size());
+  m["map.points"] = static_cast<double>(r.map.points.size());
+  if (const auto ref = seq.referencePoses(); ref && ref->size() == r.refined.T_world_scan.size()) {
+    const eval::OdometryErrors e = eval::evaluateOdometry(r.refined.T_world_scan, *ref, {});
+    m["mapping.t_rel_pct"] = e.t_rel_pct;
+    m["mapping.ate_m"] = e.ate_m;
+    m["mapping.final_drift_pct"] = e.final_drift_pct;
+  }
+  if (r.has_map_scores) {
+    m["map.sa"] = r.map_scores.sa_pct;
+    m["map.da"] = r.map_scores.da_pct;
+    m["map.aa"] = r.map_scores.aa_pct;
+    m["map.ha"] = r.map_scores.ha_pct;
+  }
+}
+
 std::string metricsJson(const Metrics& metrics) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const auto& [k, v] : metrics) j[k] = v;

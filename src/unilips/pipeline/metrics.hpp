@@ -6,6 +6,7 @@
 
 #include "unilips/io/sequence.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
+#include "unilips/pipeline/mapping_stage.hpp"
 
 namespace unilips::pipeline {
 
@@ -14,6 +15,10 @@ using Metrics = std::map<std::string, double>;
 // odometry.* against the reference trajectory (when present), mos_init.* against per-point
 // labels (when present), runtime.*.
 Metrics lidarBranchMetrics(const io::Sequence& seq, const LidarBranchResult& result);
+
+// mapping.* (refined poses against the reference), map.* (DynamicMap SA/DA/AA/HA of M when the
+// log has labels), runtime.mapping_s; added to `metrics`.
+void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& result, Metrics& metrics);
 
 std::string metricsJson(const Metrics& metrics);
 

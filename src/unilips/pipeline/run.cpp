@@ -8,6 +8,7 @@
 #include "unilips/core/labels.hpp"
 #include "unilips/io/atomic_file.hpp"
 #include "unilips/io/label_file.hpp"
+#include "unilips/io/ply.hpp"
 #include "unilips/io/poses_file.hpp"
 #include "unilips/pipeline/metrics.hpp"
 
@@ -19,14 +20,15 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out, const RunConf
   if (fs::exists(out) && !config.overwrite)
     throw std::runtime_error(out.string() + ": already exists (pass --overwrite to replace it)");
   if (fs::exists(out) && !fs::exists(out / "run.yaml") && !fs::is_empty(out))
-    throw std::runtime_error(out.string() + ": exists and is not a unilips run; refusing to replace it");
+    throw std::runtime_error(out.string() +
+                             ": exists and is not a unilips run; refusing to replace it");
   const auto seq = io::openSequence(input);
   if (seq->numFrames() == 0) throw std::runtime_error(input.string() + ": no LiDAR frames");
   const fs::path tmp = out.string() + ".partial";
   fs::remove_all(tmp);
   fs::create_directories(tmp);
 
-  const LidarBranchResult lidar = runLidarBranch(*seq, config.lidar, progress);
+  LidarBranchResult lidar = runLidarBranch(*seq, config.lidar, progress, true);
   io::writeKittiPoses(tmp / "poses" / "odometry.txt", lidar.poses);
   for (std::size_t i = 0; i < seq->numFrames(); ++i) {
     std::vector<uint32_t> words(lidar.moving[i].size());
@@ -34,7 +36,18 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out, const RunConf
       words[k] = lidar.moving[i][k] ? core::label::kMoving : 9;  // SemanticKITTI-MOS: 9 static
     io::writeLabels(tmp / "mos_init" / (seq->frameName(i) + ".label"), words);
   }
-  const Metrics metrics = lidarBranchMetrics(*seq, lidar);
+  if (progress) progress("mapping", 0, 1);
+  const MappingStageResult mapped =
+      runMapping(*seq, lidar.deskewed, lidar.moving, lidar.poses, config.mapping);
+  if (progress) progress("mapping", 1, 1);
+  io::writeKittiPoses(tmp / "poses" / "refined.txt", mapped.refined.T_world_scan);
+  std::vector<uint32_t> observations(mapped.map.points.size());
+  for (std::size_t k = 0; k < observations.size(); ++k)
+    observations[k] = static_cast<uint32_t>(mapped.map.observed_by[k].size());
+  io::writePly(tmp / "map" / "static.ply", mapped.map.points,
+               {io::PlyField{"observations", {}, observations}});
+  Metrics metrics = lidarBranchMetrics(*seq, lidar);
+  addMappingMetrics(*seq, mapped, metrics);
   RunSummary summary;
   summary.frames = seq->numFrames();
   summary.metrics_json = metricsJson(metrics);
@@ -42,9 +55,12 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out, const RunConf
   io::writeTextAtomic(
       tmp / "log.txt",
       fmt::format("input {} ({}, {} frames)\nodometry {:.2f} s ({} frames with the IMU prior)\n"
-                  "mos_init {:.2f} s\n",
+                  "mos_init {:.2f} s\nmapping {:.2f} s ({} keyframes, {} verified loops)\n"
+                  "static map {:.2f} s ({} points)\n",
                   input.string(), seq->format(), seq->numFrames(), lidar.odometry_s,
-                  lidar.frames_with_imu, lidar.mos_s));
+                  lidar.frames_with_imu, lidar.mos_s, mapped.mapping_s,
+                  mapped.refined.keyframes.size(), mapped.refined.loops.size(), mapped.map_s,
+                  mapped.map.points.size()));
   const auto& o = config.lidar.odometry;
   const auto& m = config.lidar.mos;
   io::writeTextAtomic(

@@ -1,18 +1,20 @@
 #pragma once
 // `unilips run`: the pipeline stages on any readable sequence, into the output folder layout of
-// DESIGN.md. Written so far: poses/odometry.txt, mos_init/<frame>.label, run.yaml, log.txt and
-// metrics.json (figures against the log's ground truth when it has some). The folder is built
-// as OUT.partial and renamed when complete.
+// DESIGN.md. Written so far: poses/odometry.txt, mos_init/<frame>.label, poses/refined.txt,
+// map/static.ply, run.yaml, log.txt and metrics.json (figures against the log's ground truth
+// when it has some). The folder is built as OUT.partial and renamed when complete.
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
 #include "unilips/pipeline/lidar_branch.hpp"
+#include "unilips/pipeline/mapping_stage.hpp"
 
 namespace unilips::pipeline {
 
 struct RunConfig {
   LidarBranchConfig lidar;
+  MappingStageConfig mapping;
   bool overwrite = false;  // replace OUT when it is an earlier run's output
 };
 

@@ -1,0 +1,115 @@
+#include "unilips/mapping/mapping.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "unilips/core/se3.hpp"
+
+namespace unilips::mapping {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Sequential scan-to-map refinement: keyframe k starts from keyframe k-1's refined pose times
+// the odometry increment and is registered to the submap of its refine_neighbours predecessors.
+void refineKeyframes(std::vector<Keyframe>& kfs, const MappingConfig& config) {
+  RegistrationConfig reg = config.registration;
+  reg.max_correspondence_m = config.refine_max_correspondence_m;
+  std::vector<Eigen::Isometry3d> odo(kfs.size());
+  for (std::size_t k = 0; k < kfs.size(); ++k) odo[k] = kfs[k].T_world;
+  for (int k = 1; k < static_cast<int>(kfs.size()); ++k) {
+    const Eigen::Isometry3d initial = kfs[k - 1].T_world * (odo[k - 1].inverse() * odo[k]);
+    const core::VoxelHashMap submap =
+        buildSubmap(kfs, k - config.refine_neighbours, k - 1, Eigen::Isometry3d::Identity(), reg);
+    const Alignment a = alignToSubmap(kfs[k], submap, initial, reg);
+    kfs[k].T_world = a.correspondences >= 6 ? a.T_map_source : initial;
+  }
+}
+
+PoseGraph buildGraph(const std::vector<Keyframe>& kfs, const std::vector<LoopEdge>& loops,
+                     const MappingConfig& config) {
+  PoseGraph g;
+  for (const auto& kf : kfs) g.nodes.push_back(kf.T_world);
+  const Matrix6d odo_info =
+      isotropicInformation(config.odometry_sigma_m, config.odometry_sigma_rad);
+  const Matrix6d loop_info = isotropicInformation(config.loop_sigma_m, config.loop_sigma_rad);
+  for (int k = 1; k < static_cast<int>(kfs.size()); ++k)
+    g.edges.push_back({k - 1, k, kfs[k - 1].T_world.inverse() * kfs[k].T_world, odo_info, false});
+  for (const auto& l : loops)
+    g.edges.push_back({l.candidate, l.query, l.T_candidate_query, loop_info, true});
+  return g;
+}
+
+}  // namespace
+
+std::vector<int> selectKeyframes(const std::vector<Eigen::Isometry3d>& poses,
+                                 const MappingConfig& config) {
+  std::vector<int> kf;
+  const int n = static_cast<int>(poses.size());
+  for (int i = 0; i < n; ++i) {
+    const bool take =
+        kf.empty() || i == n - 1 || i - kf.back() >= config.keyframe_every_frames ||
+        (poses[i].translation() - poses[kf.back()].translation()).norm() >= config.keyframe_every_m;
+    if (take) kf.push_back(i);
+  }
+  return kf;
+}
+
+MappingResult refine(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                     const std::vector<std::vector<uint8_t>>& moving,
+                     const std::vector<Eigen::Isometry3d>& T_world_scan_odometry,
+                     const MappingConfig& config) {
+  const auto t_total = Clock::now();
+  if (moving.size() != scans.size() || T_world_scan_odometry.size() != scans.size())
+    throw std::invalid_argument("mapping::refine: scans, moving flags and poses differ in size");
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    if (!moving[i].empty() && moving[i].size() != scans[i].size())
+      throw std::invalid_argument("mapping::refine: moving flags differ in size from their scan");
+  MappingResult result;
+  result.T_world_scan = T_world_scan_odometry;
+  if (scans.size() < 2) return result;
+
+  auto t0 = Clock::now();
+  result.keyframes = selectKeyframes(T_world_scan_odometry, config);
+  std::vector<Keyframe> kfs(result.keyframes.size());
+  for (std::size_t k = 0; k < kfs.size(); ++k) {
+    const int i = result.keyframes[k];
+    kfs[k] = makeKeyframe(i, scans[i], moving[i], T_world_scan_odometry[i], config.registration);
+  }
+  result.timings.keyframes_s = since(t0);
+
+  t0 = Clock::now();
+  if (config.scan_to_map) refineKeyframes(kfs, config);
+  result.timings.refine_s = since(t0);
+
+  t0 = Clock::now();
+  LoopClosureConfig loop = config.loop;
+  loop.registration = config.registration;
+  result.loops = detectLoops(kfs, loop);
+  result.timings.loops_s = since(t0);
+
+  t0 = Clock::now();
+  PoseGraph graph = buildGraph(kfs, result.loops, config);
+  result.graph = optimize(graph, config.graph);
+  result.timings.graph_s = since(t0);
+
+  // Corrections C_k = T'_k inv(T_k) of the keyframes, interpolated for the scans between them.
+  std::vector<Eigen::Isometry3d> C(kfs.size());
+  for (std::size_t k = 0; k < kfs.size(); ++k)
+    C[k] = graph.nodes[k] * T_world_scan_odometry[result.keyframes[k]].inverse();
+  for (std::size_t k = 0; k + 1 < kfs.size(); ++k) {
+    const int a = result.keyframes[k], b = result.keyframes[k + 1];
+    for (int i = a; i < b; ++i) {
+      const double s = static_cast<double>(i - a) / (b - a);
+      result.T_world_scan[i] = core::interpolate(C[k], C[k + 1], s) * T_world_scan_odometry[i];
+    }
+  }
+  result.T_world_scan.back() = graph.nodes.back();
+  result.timings.total_s = since(t_total);
+  return result;
+}
+
+}  // namespace unilips::mapping

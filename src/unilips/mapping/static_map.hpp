@@ -1,0 +1,23 @@
+#pragma once
+// The static map M of §3.1: the static points of all scans in the world frame, one point per
+// voxel (the centroid of the points that fell in it), each remembering which scans observed it.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+namespace unilips::mapping {
+
+struct StaticMap {
+  std::vector<Eigen::Vector3f> points;             // world frame, m
+  std::vector<std::vector<uint32_t>> observed_by;  // per point: scan indices, ascending, unique
+};
+
+// scans: sensor-frame points (deskewed to the frame time); moving: f_mos flags per point
+// (non-zero = moving, excluded), same sizes as scans (an empty flag vector = all static);
+// poses: T_world_scan per scan. voxel_m: map resolution, finer than the 0.2 m propagation
+// radius. Throws std::invalid_argument on mismatched sizes or voxel_m <= 0.
+StaticMap buildStaticMap(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                         const std::vector<std::vector<uint8_t>>& moving,
+                         const std::vector<Eigen::Isometry3d>& poses, double voxel_m = 0.1);
+
+}  // namespace unilips::mapping

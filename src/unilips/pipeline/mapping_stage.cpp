@@ -1,0 +1,60 @@
+#include "unilips/pipeline/mapping_stage.hpp"
+
+#include <chrono>
+
+#include "unilips/core/labels.hpp"
+
+namespace unilips::pipeline {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// DynamicMap SA/DA of M: every stride-th labelled point of every scan, placed in the world by
+// the refined poses, is static or dynamic by its ground-truth label; kept when M is near it.
+eval::MapScores scoreMap(const io::Sequence& seq,
+                         const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                         const std::vector<Eigen::Isometry3d>& poses, const mapping::StaticMap& map,
+                         const MappingStageConfig& config, bool& has_labels) {
+  std::vector<Eigen::Vector3f> gt_points;
+  std::vector<uint8_t> gt_dynamic;
+  has_labels = false;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const auto labels = seq.labels(i);
+    if (!labels || labels->size() != scans[i].size()) continue;
+    has_labels = true;
+    const Eigen::Isometry3f T = poses[i].cast<float>();
+    for (std::size_t k = 0; k < scans[i].size(); k += config.eval_point_stride) {
+      const uint16_t sem = core::semanticOf((*labels)[k]);
+      if (sem == core::label::kUnlabeled || sem == core::label::kOutlier) continue;
+      gt_points.push_back(T * scans[i][k]);
+      gt_dynamic.push_back(core::isMoving(sem));
+    }
+  }
+  if (!has_labels) return {};
+  return eval::evaluateDynamicMap(gt_points, gt_dynamic, map.points, config.eval_min_dis_m);
+}
+
+}  // namespace
+
+MappingStageResult runMapping(const io::Sequence& seq,
+                              const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                              const std::vector<std::vector<uint8_t>>& moving,
+                              const std::vector<Eigen::Isometry3d>& poses,
+                              const MappingStageConfig& config) {
+  MappingStageResult r;
+  auto t0 = std::chrono::steady_clock::now();
+  r.refined = mapping::refine(scans, moving, poses, config.mapping);
+  // Poses relative to the first scan, as the odometry's.
+  const Eigen::Isometry3d T0inv = r.refined.T_world_scan.front().inverse();
+  for (auto& p : r.refined.T_world_scan) p = T0inv * p;
+  r.mapping_s = secondsSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  r.map = mapping::buildStaticMap(scans, moving, r.refined.T_world_scan, config.map_voxel_m);
+  r.map_s = secondsSince(t0);
+  r.map_scores = scoreMap(seq, scans, r.refined.T_world_scan, r.map, config, r.has_map_scores);
+  return r;
+}
+
+}  // namespace unilips::pipeline

@@ -1,0 +1,38 @@
+#pragma once
+// f_map over a sequence: refined poses T' and the static map M from the deskewed scans and the
+// f_mos flags, and the DynamicMap figures of M when the log has per-point labels.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "unilips/eval/dynamic_map.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/mapping/mapping.hpp"
+#include "unilips/mapping/static_map.hpp"
+
+namespace unilips::pipeline {
+
+struct MappingStageConfig {
+  mapping::MappingConfig mapping;
+  double map_voxel_m = 0.1;  // static map resolution, finer than the 0.2 m propagation radius
+  // DynamicMap evaluation: a ground-truth point is kept when M has a point within this distance
+  // (the benchmark's 0.05 m is finer than our centroid-per-voxel map; we use the voxel size).
+  double eval_min_dis_m = 0.1;
+  int eval_point_stride = 10;  // every n-th ground-truth point is scored (speed)
+};
+
+struct MappingStageResult {
+  mapping::MappingResult refined;
+  mapping::StaticMap map;
+  bool has_map_scores = false;
+  eval::MapScores map_scores;
+  double mapping_s = 0, map_s = 0;  // wall time: refinement, map building
+};
+
+// scans: deskewed sensor-frame points per frame; moving: f_mos flags; poses: f_pose.
+MappingStageResult runMapping(const io::Sequence& seq,
+                              const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                              const std::vector<std::vector<uint8_t>>& moving,
+                              const std::vector<Eigen::Isometry3d>& poses,
+                              const MappingStageConfig& config = {});
+
+}  // namespace unilips::pipeline

@@ -1,0 +1,183 @@
+// f_map on a simulated closed urban loop: the ego drives around one block back to its start.
+// The IMU-aided f_pose closes this loop within a few cm, so a second test injects a controlled
+// yaw drift (0.05 deg per frame) into its poses; the mapping must find the loop and remove the
+// drift. Movers are excluded with the exact ground-truth labels (an oracle f_mos).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "unilips/core/labels.hpp"
+#include "unilips/core/se3.hpp"
+#include "unilips/eval/odometry.hpp"
+#include "unilips/io/poses_file.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/mapping/mapping.hpp"
+#include "unilips/mapping/static_map.hpp"
+#include "unilips/odometry/odometry.hpp"
+#include "unilips/sim/simulator.hpp"
+
+using namespace unilips;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Drive {
+  std::vector<std::vector<Eigen::Vector3f>> scans;  // deskewed by f_pose
+  std::vector<std::vector<uint8_t>> moving;         // ground truth
+  std::vector<Eigen::Isometry3d> odometry, truth;   // T_lidar0_lidar
+  double odometry_s = 0;
+};
+
+// 150 frames at 12 m/s around a 45 m block (the loop closes after ~140 frames), simulated and
+// run through f_pose once for the binary.
+const Drive& loopDrive() {
+  static const Drive drive = [] {
+    const fs::path dir = fs::temp_directory_path() / ("unilips_map_" + std::to_string(::getpid()));
+    sim::SimConfig c;
+    c.frames = 150;
+    c.camera = false;
+    c.world.loop = true;
+    c.world.block_m = 45;
+    c.world.ego_speed_m_s = 12;
+    c.world.traffic_density = 0.3;
+    c.overwrite = true;
+    sim::simulate(c, dir);
+    const auto seq = io::openSequence(dir);
+    Drive d;
+    d.truth = io::readKittiPoses(dir / "gt/poses.txt");
+    odometry::Odometry odo;
+    odo.setImu(seq->imu(), seq->T_lidar_imu());  // without the gyro f_pose loses the 12 m/s turns
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < seq->numFrames(); ++i) {
+      const core::PointCloud cloud = seq->scan(i);
+      const auto sweep = seq->sweepTimes(i).value();
+      odometry::FrameInput in{&cloud, sweep.first, sweep.second - sweep.first,
+                              seq->frameTime(i) - sweep.first};
+      auto r = odo.registerFrame(in);
+      d.odometry.push_back(r.T_world_lidar);
+      d.scans.push_back(std::move(r.deskewed));
+      std::vector<uint8_t> flags;
+      const std::vector<uint32_t> labels = seq->labels(i).value();
+      for (uint32_t w : labels) flags.push_back(core::isMoving(core::semanticOf(w)) ? 1 : 0);
+      d.moving.push_back(std::move(flags));
+    }
+    d.odometry_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const Eigen::Isometry3d T0inv = d.odometry.front().inverse();
+    for (auto& p : d.odometry) p = T0inv * p;
+    fs::remove_all(dir);
+    return d;
+  }();
+  return drive;
+}
+
+double endPointError(const std::vector<Eigen::Isometry3d>& est,
+                     const std::vector<Eigen::Isometry3d>& gt) {
+  return (est.back().translation() - gt.back().translation()).norm();
+}
+
+double ate(const std::vector<Eigen::Isometry3d>& est, const std::vector<Eigen::Isometry3d>& gt) {
+  eval::OdometryEvalConfig cfg;
+  cfg.lengths_m = {50, 100};
+  return eval::evaluateOdometry(est, gt, cfg).ate_m;
+}
+
+// f_pose with an extra yaw of yaw_rad per frame (a gyro-bias-like drift).
+std::vector<Eigen::Isometry3d> withYawDrift(const std::vector<Eigen::Isometry3d>& poses,
+                                            double yaw_rad) {
+  std::vector<Eigen::Isometry3d> out = {poses.front()};
+  const Eigen::Isometry3d bias = core::fromRollPitchYaw(0, 0, yaw_rad, Eigen::Vector3d::Zero());
+  for (std::size_t i = 1; i < poses.size(); ++i)
+    out.push_back(out.back() * (poses[i - 1].inverse() * poses[i]) * bias);
+  return out;
+}
+
+void report(const char* name, const std::vector<Eigen::Isometry3d>& odo,
+            const mapping::MappingResult& r, const Drive& d) {
+  const auto& t = r.timings;
+  std::printf(
+      "%s: end point %.3f -> %.3f m, ATE %.3f -> %.3f m, %zu keyframes, %zu loops, "
+      "time %.2f s (%.1f ms/frame: keyframes %.2f refine %.2f loops %.2f graph %.3f s)\n",
+      name, endPointError(odo, d.truth), endPointError(r.T_world_scan, d.truth), ate(odo, d.truth),
+      ate(r.T_world_scan, d.truth), r.keyframes.size(), r.loops.size(), t.total_s,
+      1e3 * t.total_s / d.scans.size(), t.keyframes_s, t.refine_s, t.loops_s, t.graph_s);
+  for (const auto& l : r.loops) {
+    const Eigen::Isometry3d truth = d.truth[l.candidate_frame].inverse() * d.truth[l.query_frame];
+    const Eigen::Isometry3d err = truth.inverse() * l.T_candidate_query;
+    std::printf(
+        "  loop %d -> %d (scans %d -> %d): fitness %.2f rmse %.3f m, edge error %.3f m %.3f deg\n",
+        l.candidate, l.query, l.candidate_frame, l.query_frame, l.fitness, l.rmse_m,
+        err.translation().norm(), Eigen::AngleAxisd(err.rotation()).angle() * 180 / M_PI);
+  }
+}
+
+void expectLoopsCorrect(const mapping::MappingResult& r, const Drive& d) {
+  ASSERT_FALSE(r.loops.empty());
+  for (const auto& l : r.loops) {
+    EXPECT_GT(l.query_frame - l.candidate_frame, 100);
+    const Eigen::Isometry3d truth = d.truth[l.candidate_frame].inverse() * d.truth[l.query_frame];
+    const Eigen::Isometry3d err = truth.inverse() * l.T_candidate_query;
+    EXPECT_LT(err.translation().norm(), 0.15);
+    EXPECT_LT(Eigen::AngleAxisd(err.rotation()).angle(), 0.5 * M_PI / 180);
+  }
+}
+
+}  // namespace
+
+TEST(MappingSim, ClosedLoopWithOdometryAsIs) {
+  const Drive& d = loopDrive();
+  std::printf("f_pose: %.1f ms/frame over %zu frames, path %.1f m\n",
+              1e3 * d.odometry_s / d.scans.size(), d.scans.size(),
+              eval::evaluateOdometry(d.odometry, d.truth).path_length_m);
+  const auto r = mapping::refine(d.scans, d.moving, d.odometry);
+  report("f_map on f_pose", d.odometry, r, d);
+  ASSERT_EQ(r.T_world_scan.size(), d.scans.size());
+  expectLoopsCorrect(r, d);
+  // The IMU-aided f_pose already closes this loop within ~5 cm, about the accuracy of a loop
+  // edge: the mapping must find the loop and do no harm here (the drift test below shows gains).
+  EXPECT_LT(endPointError(r.T_world_scan, d.truth), endPointError(d.odometry, d.truth) + 0.05);
+  EXPECT_LT(ate(r.T_world_scan, d.truth), ate(d.odometry, d.truth) + 0.02);
+}
+
+TEST(MappingSim, ClosedLoopWithInjectedYawDrift) {
+  const Drive& d = loopDrive();
+  // 0.05 deg per frame: ~7 deg of heading error when the loop closes.
+  const auto drifted = withYawDrift(d.odometry, 0.05 * M_PI / 180);
+  for (const bool scan_to_map : {false, true}) {
+    mapping::MappingConfig cfg;
+    cfg.scan_to_map = scan_to_map;
+    const auto r = mapping::refine(d.scans, d.moving, drifted, cfg);
+    report(scan_to_map ? "f_map (scan-to-map + graph) on drifted f_pose"
+                       : "f_map (graph only) on drifted f_pose",
+           drifted, r, d);
+    expectLoopsCorrect(r, d);
+    EXPECT_LT(endPointError(r.T_world_scan, d.truth), 0.2 * endPointError(drifted, d.truth));
+    EXPECT_LT(ate(r.T_world_scan, d.truth), 0.5 * ate(drifted, d.truth));
+  }
+}
+
+TEST(MappingSim, StaticMapOfTheKeyframes) {
+  const Drive& d = loopDrive();
+  std::vector<std::vector<Eigen::Vector3f>> scans;
+  std::vector<std::vector<uint8_t>> moving;
+  std::vector<Eigen::Isometry3d> poses;
+  for (std::size_t i = 0; i < d.scans.size(); i += 10) {
+    scans.push_back(d.scans[i]);
+    moving.push_back(d.moving[i]);
+    poses.push_back(d.truth[i]);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto map = mapping::buildStaticMap(scans, moving, poses, 0.1);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::size_t in, multi = 0;
+  in = 0;
+  for (const auto& s : scans) in += s.size();
+  for (const auto& o : map.observed_by) multi += o.size() > 1;
+  std::printf(
+      "static map: %zu scans, %zu points -> %zu map points (%.0f %% seen by > 1 scan), %.2f s\n",
+      scans.size(), in, map.points.size(), 100.0 * multi / map.points.size(), s);
+  EXPECT_GT(map.points.size(), 10000u);
+  EXPECT_LT(map.points.size(), in);
+  for (const auto& o : map.observed_by) ASSERT_FALSE(o.empty());
+}

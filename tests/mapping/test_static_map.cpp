@@ -1,0 +1,79 @@
+// Static map: one point per voxel, observers recorded, moving points excluded.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "unilips/core/kdtree.hpp"
+#include "unilips/mapping/static_map.hpp"
+
+using namespace unilips;
+
+TEST(StaticMap, HandBuiltThreeScans) {
+  // World points: A (seen by scans 0 and 2), B (scan 1 only), C (scan 2, but flagged moving in
+  // scan 1 where it also appears), D (flagged moving everywhere: absent).
+  const Eigen::Vector3d A(10.05, 0.05, 0.05), B(20.05, 5.05, 1.05), C(-5.05, 3.05, 0.55),
+      D(7.05, 7.05, 0.05);
+  std::vector<Eigen::Isometry3d> poses(3, Eigen::Isometry3d::Identity());
+  poses[1].translation() = Eigen::Vector3d(2, 0, 0);
+  poses[2] = Eigen::Translation3d(0, 1, 0) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
+  auto local = [&](int s, const Eigen::Vector3d& w) {
+    return (poses[s].inverse() * w).cast<float>().eval();
+  };
+  std::vector<std::vector<Eigen::Vector3f>> scans = {
+      {local(0, A), local(0, D), local(0, A + Eigen::Vector3d(0.02, 0, 0))},
+      {local(1, B), local(1, C), local(1, D)},
+      {local(2, C), local(2, A), local(2, D)}};
+  std::vector<std::vector<uint8_t>> moving = {{0, 1, 0}, {0, 1, 1}, {0, 0, 1}};
+  const auto map = mapping::buildStaticMap(scans, moving, poses, 0.1);
+  ASSERT_EQ(map.points.size(), 3u);
+  ASSERT_EQ(map.observed_by.size(), 3u);
+  // First-seen order: A (scan 0), B (scan 1), C (scan 2).
+  EXPECT_NEAR((map.points[0].cast<double>() - (A + Eigen::Vector3d(0.02 / 3, 0, 0))).norm(), 0,
+              1e-4);  // centroid of A, A + 2 cm, A
+  EXPECT_NEAR((map.points[1].cast<double>() - B).norm(), 0, 1e-4);
+  EXPECT_NEAR((map.points[2].cast<double>() - C).norm(), 0, 1e-4);
+  EXPECT_EQ(map.observed_by[0], (std::vector<uint32_t>{0, 2}));
+  EXPECT_EQ(map.observed_by[1], (std::vector<uint32_t>{1}));
+  EXPECT_EQ(map.observed_by[2], (std::vector<uint32_t>{2}));
+}
+
+TEST(StaticMap, OnePointPerVoxelOfADenseCloud) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> u(0.f, 2.f);
+  std::vector<std::vector<Eigen::Vector3f>> scans(4);
+  for (auto& s : scans)
+    for (int i = 0; i < 20000; ++i) s.emplace_back(u(rng), u(rng), 0.5f * u(rng));
+  std::vector<std::vector<uint8_t>> moving(4);  // empty = all static
+  std::vector<Eigen::Isometry3d> poses(4, Eigen::Isometry3d::Identity());
+  const double voxel = 0.1;
+  const auto map = mapping::buildStaticMap(scans, moving, poses, voxel);
+  // 20 x 20 x 10 voxels, all hit; each point is the centroid of its voxel's points, so it lies
+  // in that voxel and well inside it.
+  EXPECT_EQ(map.points.size(), 4000u);
+  std::set<std::tuple<int, int, int>> voxels;
+  for (const auto& p : map.points) {
+    const Eigen::Vector3i v = (p / voxel).array().floor().cast<int>();
+    EXPECT_TRUE(voxels.insert({v.x(), v.y(), v.z()}).second);
+    const Eigen::Vector3f centre = (v.cast<float>().array() + 0.5f) * voxel;
+    EXPECT_LT((p - centre).cwiseAbs().maxCoeff(), 0.3 * voxel);
+  }
+  // Neighbouring representatives are about one voxel apart.
+  const core::KdTree tree(map.points);
+  double min_nn = 1e9;
+  for (const auto& p : map.points) {
+    const auto nn = tree.knn(p, 2);
+    min_nn = std::min(min_nn, std::sqrt(static_cast<double>(nn.back().distance_sq)));
+  }
+  EXPECT_GT(min_nn, 0.5 * voxel);
+  for (const auto& obs : map.observed_by) {
+    ASSERT_FALSE(obs.empty());
+    EXPECT_TRUE(std::is_sorted(obs.begin(), obs.end()));
+  }
+  EXPECT_THROW(mapping::buildStaticMap(scans, moving, poses, 0.0), std::invalid_argument);
+  moving.pop_back();
+  EXPECT_THROW(mapping::buildStaticMap(scans, moving, poses, voxel), std::invalid_argument);
+}

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "unilips/core/voxel_hash_map.hpp"
 #include "unilips/dynamics/cluster.hpp"
 
 namespace unilips::dynamics {
@@ -74,8 +75,9 @@ RangeImageConfig rangeImageConfig(const MosConfig& config) {
 }
 
 std::vector<uint8_t> groundMask(const core::PointCloud& scan, const Eigen::Matrix3d& R_world_scan,
-                                const MosConfig& c) {
+                                const MosConfig& c, std::vector<float>* above_ground) {
   std::vector<uint8_t> ground(scan.size(), 0);
+  if (above_ground) above_ground->assign(scan.size(), 0.f);
   if (scan.empty()) return ground;
   // Levelled coordinates: sensor origin, world axes.
   const Eigen::Matrix3f R = R_world_scan.cast<float>();
@@ -103,8 +105,11 @@ std::vector<uint8_t> groundMask(const core::PointCloud& scan, const Eigen::Matri
         for (int dx = -1; dx <= 1; ++dx) m = std::min(m, lowest[(y + dy) * n + x + dx]);
       floor3[y * n + x] = m;
     }
-  for (std::size_t i = 0; i < scan.size(); ++i)
-    if (cell[i] >= 0 && height[i] <= floor3[cell[i]] + c.ground_height_m) ground[i] = 1;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (cell[i] < 0) continue;
+    if (height[i] <= floor3[cell[i]] + c.ground_height_m) ground[i] = 1;
+    if (above_ground) (*above_ground)[i] = height[i] - floor3[cell[i]];
+  }
   return ground;
 }
 
@@ -112,7 +117,8 @@ std::vector<uint8_t> segmentMoving(const core::PointCloud& scan,
                                    const Eigen::Isometry3d& T_world_scan,
                                    const std::vector<MosNeighbour>& neighbours,
                                    const MosConfig& c) {
-  const std::vector<uint8_t> ground = groundMask(scan, T_world_scan.linear(), c);
+  std::vector<float> above_ground;
+  const std::vector<uint8_t> ground = groundMask(scan, T_world_scan.linear(), c, &above_ground);
   // Non-ground points within the tested range band take part in the evidence and clusters.
   std::vector<uint8_t> testable(scan.size(), 0);
   const float lo_sq = c.min_range_m * c.min_range_m, hi_sq = c.max_range_m * c.max_range_m;
@@ -137,6 +143,19 @@ std::vector<uint8_t> segmentMoving(const core::PointCloud& scan,
     if (k == kNoCluster) continue;
     moving[i] = seeds[k] >= c.min_cluster_seeds &&
                 static_cast<float>(seeds[k]) >= c.cluster_moving_ratio * members[k];
+  }
+  if (c.mover_clearance_m >= 0) {
+    core::VoxelHashMap movers(c.cluster_radius_m, 8);
+    for (std::size_t i = 0; i < scan.size(); ++i)
+      if (moving[i]) movers.add(scan.xyz[i]);
+    if (movers.numVoxels() > 0) {
+      Eigen::Vector3f q;
+      double d = 0;
+      for (std::size_t i = 0; i < scan.size(); ++i)
+        if (ground[i] && above_ground[i] > c.mover_clearance_m &&
+            movers.nearest(scan.xyz[i], q, d) && d <= c.cluster_radius_m)
+          moving[i] = 1;
+    }
   }
   return moving;
 }

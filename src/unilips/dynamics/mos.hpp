@@ -16,7 +16,7 @@
 // tests/dynamics/test_range_image.cpp). Blind: objects that move less than the free-space
 // margin over the window (slow pedestrians far away), surfaces that slide along themselves
 // (the long side of a parallel car) unless the cluster clean-up joins them to a moving end, and
-// object parts within ground_height_m of the ground (wheels), which are never moving.
+// object parts within mover_clearance_m of the ground (tyre contact, soles), never moving.
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
@@ -49,6 +49,10 @@ struct MosConfig {
   float cluster_radius_m = 0.3f;
   int min_cluster_seeds = 3;
   float cluster_moving_ratio = 0.25f;
+  // Movers touch the ground: points of the ground band more than mover_clearance_m above the
+  // ground height (wheels, feet, not the road under them) join a mover when a moving point lies
+  // within cluster_radius_m. A negative value disables this.
+  float mover_clearance_m = 0.06f;
 };
 
 // Per-point moving flags (1 = moving) of scans[index], using scans index-window..index+window.
@@ -80,6 +84,7 @@ RangeImageConfig rangeImageConfig(const MosConfig& config);
 
 // Per-point ground flags (1 = ground) as segmentMoving uses them.
 std::vector<uint8_t> groundMask(const core::PointCloud& scan, const Eigen::Matrix3d& R_world_scan,
-                                const MosConfig& config = {});
+                                const MosConfig& config = {},
+                                std::vector<float>* above_ground = nullptr);
 
 }  // namespace unilips::dynamics

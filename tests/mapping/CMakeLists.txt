@@ -1,3 +1,3 @@
 unilips_test(test_mapping
-  SOURCES test_pose_graph.cpp test_static_map.cpp test_mapping_sim.cpp
+  SOURCES test_pose_graph.cpp test_static_map.cpp test_mapping_sim.cpp test_free_space.cpp
   DEPS unilips::mapping unilips::odometry unilips::sim unilips::io unilips::eval)

@@ -50,6 +50,8 @@ TEST(Run, SimulatedDriveWritesPosesMovingFlagsAndMetrics) {
   EXPECT_EQ(io::readKittiPoses(out / "poses/refined.txt").size(), 25u);
   EXPECT_LE(m["mapping.ate_m"].get<double>(), 0.5);
   EXPECT_GE(m["map.sa"].get<double>(), 95.0);  // parked cars and the background stay in M
+  EXPECT_GE(m["map.da"].get<double>(), 90.0);  // movers leave it
+  EXPECT_GE(m["map.sa_parked"].get<double>(), 98.0);
   EXPECT_GT(fs::file_size(out / "map/static.ply"), 1000u);
   EXPECT_LE(m["odometry.t_rel_pct"].get<double>(), 1.0);
   EXPECT_LE(m["odometry.ate_m"].get<double>(), 0.5);

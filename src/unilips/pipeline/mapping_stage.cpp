@@ -16,8 +16,9 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 eval::MapScores scoreMap(const io::Sequence& seq,
                          const std::vector<std::vector<Eigen::Vector3f>>& scans,
                          const std::vector<Eigen::Isometry3d>& poses, const mapping::StaticMap& map,
-                         const MappingStageConfig& config, bool& has_labels) {
-  std::vector<Eigen::Vector3f> gt_points;
+                         const MappingStageConfig& config, bool& has_labels,
+                         double& parked_kept_pct) {
+  std::vector<Eigen::Vector3f> gt_points, parked;
   std::vector<uint8_t> gt_dynamic;
   has_labels = false;
   for (std::size_t i = 0; i < scans.size(); ++i) {
@@ -30,9 +31,14 @@ eval::MapScores scoreMap(const io::Sequence& seq,
       if (sem == core::label::kUnlabeled || sem == core::label::kOutlier) continue;
       gt_points.push_back(T * scans[i][k]);
       gt_dynamic.push_back(core::isMoving(sem));
+      if (core::isMovable(sem) && !core::isMoving(sem)) parked.push_back(gt_points.back());
     }
   }
   if (!has_labels) return {};
+  // Parked vehicles are movable but static: they must stay in the map.
+  parked_kept_pct = eval::evaluateDynamicMap(parked, std::vector<uint8_t>(parked.size(), 0),
+                                             map.points, config.eval_min_dis_m)
+                        .sa_pct;
   return eval::evaluateDynamicMap(gt_points, gt_dynamic, map.points, config.eval_min_dis_m);
 }
 
@@ -52,8 +58,11 @@ MappingStageResult runMapping(const io::Sequence& seq,
   r.mapping_s = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
   r.map = mapping::buildStaticMap(scans, moving, r.refined.T_world_scan, config.map_voxel_m);
+  if (config.free_space_cleaning)
+    r.cleaned = mapping::removeSeenThrough(r.map, scans, r.refined.T_world_scan, config.free_space);
   r.map_s = secondsSince(t0);
-  r.map_scores = scoreMap(seq, scans, r.refined.T_world_scan, r.map, config, r.has_map_scores);
+  r.map_scores = scoreMap(seq, scans, r.refined.T_world_scan, r.map, config, r.has_map_scores,
+                          r.parked_kept_pct);
   return r;
 }
 

@@ -6,6 +6,7 @@
 
 #include "unilips/eval/dynamic_map.hpp"
 #include "unilips/io/sequence.hpp"
+#include "unilips/mapping/free_space.hpp"
 #include "unilips/mapping/mapping.hpp"
 #include "unilips/mapping/static_map.hpp"
 
@@ -14,6 +15,8 @@ namespace unilips::pipeline {
 struct MappingStageConfig {
   mapping::MappingConfig mapping;
   double map_voxel_m = 0.1;  // static map resolution, finer than the 0.2 m propagation radius
+  bool free_space_cleaning = true;  // remove map points that scans of the whole log saw through
+  mapping::FreeSpaceConfig free_space;
   // DynamicMap evaluation: a ground-truth point is kept when M has a point within this distance
   // (the benchmark's 0.05 m is finer than our centroid-per-voxel map; we use the voxel size).
   double eval_min_dis_m = 0.1;
@@ -25,7 +28,9 @@ struct MappingStageResult {
   mapping::StaticMap map;
   bool has_map_scores = false;
   eval::MapScores map_scores;
-  double mapping_s = 0, map_s = 0;  // wall time: refinement, map building
+  double parked_kept_pct = 0;  // share of parked-vehicle points that M keeps, %
+  mapping::FreeSpaceResult cleaned;
+  double mapping_s = 0, map_s = 0;  // wall time: refinement, map building (cleaning included)
 };
 
 // scans: deskewed sensor-frame points per frame; moving: f_mos flags; poses: f_pose.

@@ -37,6 +37,7 @@ void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& r, Met
   m["runtime.static_map_s"] = r.map_s;
   m["mapping.loops"] = static_cast<double>(r.refined.loops.size());
   m["map.points"] = static_cast<double>(r.map.points.size());
+  m["map.removed_seen_through"] = static_cast<double>(r.cleaned.removed);
   if (const auto ref = seq.referencePoses(); ref && ref->size() == r.refined.T_world_scan.size()) {
     const eval::OdometryErrors e = eval::evaluateOdometry(r.refined.T_world_scan, *ref, {});
     m["mapping.t_rel_pct"] = e.t_rel_pct;
@@ -48,6 +49,7 @@ void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& r, Met
     m["map.da"] = r.map_scores.da_pct;
     m["map.aa"] = r.map_scores.aa_pct;
     m["map.ha"] = r.map_scores.ha_pct;
+    m["map.sa_parked"] = r.parked_kept_pct;
   }
 }
 

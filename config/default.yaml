@@ -9,6 +9,7 @@ simulate:
   lidar: hdl64            # hdl64 (64 beams, -24.9..+2 deg, 120 m) | longrange (128 beams, 250 m)
   loop: false             # urban: drive around one block back to the start
   ego_speed_m_s: 0        # 0 = scene default (urban 9 m/s, highway 25 m/s)
+  ego_max_lateral_accel_m_s2: 3.0  # the ego slows for curves (0 = constant speed through them)
   traffic_density: 1.0    # scales the number of moving actors
   block_m: 80             # urban street-grid pitch, m
   camera: true            # render image_02 with its ground truth

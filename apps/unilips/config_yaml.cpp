@@ -29,6 +29,8 @@ void loadSimConfig(const std::filesystem::path& file, sim::SimConfig& c) {
       {"lidar", [&](const YAML::Node& n) { c.lidar = n.as<std::string>(); }},
       {"loop", [&](const YAML::Node& n) { c.world.loop = n.as<bool>(); }},
       {"ego_speed_m_s", [&](const YAML::Node& n) { c.world.ego_speed_m_s = n.as<double>(); }},
+      {"ego_max_lateral_accel_m_s2",
+       [&](const YAML::Node& n) { c.world.ego_max_lateral_accel_m_s2 = n.as<double>(); }},
       {"traffic_density", [&](const YAML::Node& n) { c.world.traffic_density = n.as<double>(); }},
       {"block_m", [&](const YAML::Node& n) { c.world.block_m = n.as<double>(); }},
       {"camera", [&](const YAML::Node& n) { c.camera = n.as<bool>(); }},

@@ -41,6 +41,7 @@ const Drive& loopDrive() {
     c.world.loop = true;
     c.world.block_m = 45;
     c.world.ego_speed_m_s = 12;
+    c.world.ego_max_lateral_accel_m_s2 = 0;  // constant speed through the turns: a short loop
     c.world.traffic_density = 0.3;
     c.overwrite = true;
     sim::simulate(c, dir);

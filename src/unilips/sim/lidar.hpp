@@ -21,7 +21,7 @@ struct LidarConfig {
   float range_noise_m = 0.02f;  // 1-sigma Gaussian range noise
   float dropout = 0.005f;       // base probability that a return is lost
   float far_dropout = 0.6f;     // extra loss at max range on dark surfaces (scaled by (r/max)^2)
-  int time_slices = 120;         // actor poses are updated this many times per sweep (3 deg)
+  int time_slices = 120;        // actor poses are updated this many times per sweep (3 deg)
   // The ego car's own body in the sensor frame (axis-aligned boxes, m): returns from it are
   // dropped, as drivers do, leaving the blind ring around the car that real scans have.
   std::vector<Eigen::AlignedBox3f> ego_body;

@@ -38,7 +38,8 @@ void addCylinder(Mesh& m, const Eigen::Vector3f& base, float radius_m, float hei
 // height(x, y) when given (road camber, slopes).
 using HeightFn = std::function<float(float x, float y)>;
 void addGroundPatch(Mesh& m, float x0, float y0, float x1, float y1, float z, float cell_m,
-                    float bump_m, SurfaceTag tag, std::mt19937_64& rng, const HeightFn& height = {});
+                    float bump_m, SurfaceTag tag, std::mt19937_64& rng,
+                    const HeightFn& height = {});
 // Porous foliage: `count` small random triangles ("leaves", edge about leaf_m) inside an
 // ellipsoid of the given radii around centre; rays pass through the gaps between them.
 void addFoliage(Mesh& m, const Eigen::Vector3f& centre, const Eigen::Vector3f& radii, int count,

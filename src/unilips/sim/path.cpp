@@ -68,12 +68,20 @@ Path Path::fromCorners(const std::vector<Eigen::Vector2d>& corners, double turn_
   return p;
 }
 
-PathPoint Path::at(double s) const {
+const Path::Segment& Path::segmentAt(double& s) const {
   if (closed_) s = std::fmod(std::fmod(s, length_) + length_, length_);
   s = std::clamp(s, 0.0, length_);
   std::size_t i = 0;
   while (i + 1 < segments_.size() && segments_[i + 1].s0 <= s) ++i;
-  const Segment& g = segments_[i];
+  return segments_[i];
+}
+
+double Path::curvatureAt(double s) const {
+  return segmentAt(s).curvature;
+}
+
+PathPoint Path::at(double s) const {
+  const Segment& g = segmentAt(s);
   const double ds = s - g.s0;
   if (std::abs(g.curvature) < 1e-12) return {g.start + dir(g.heading0) * ds, g.heading0};
   // Arc: centre to the left (k > 0) or right (k < 0) of the start heading.
@@ -84,7 +92,48 @@ PathPoint Path::at(double s) const {
   return {centre + r * Eigen::Vector2d(std::sin(h), -std::cos(h)), h};
 }
 
+void Trajectory::planSpeed(double t_end) {
+  // Speed limit along the path on a 0.5 m grid, then acceleration and braking limits by a
+  // forward and a backward pass (v^2 changes by at most 2 a ds per step).
+  constexpr double ds = 0.5;
+  const double s_end = s0_m + speed_m_s * t_end + 50.0;
+  const int n = static_cast<int>((s_end - s0_m) / ds) + 2;
+  std::vector<double> v(n);
+  for (int i = 0; i < n; ++i) {
+    const double k = std::abs(path.curvatureAt(s0_m + i * ds));
+    v[i] = k > 1e-9 ? std::min(speed_m_s, std::sqrt(max_lateral_accel_m_s2 / k)) : speed_m_s;
+  }
+  // Curvature steps where a curve starts: look half a car length ahead as well.
+  for (int i = 0; i + 1 < n; ++i) v[i] = std::min(v[i], v[i + 1]);
+  for (int i = 0; i + 1 < n; ++i)
+    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * max_accel_m_s2 * ds));
+  for (int i = n - 2; i >= 0; --i)
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * max_decel_m_s2 * ds));
+  auto speedAt = [&](double s) {
+    const double x = std::clamp((s - s0_m) / ds, 0.0, n - 1.001);
+    const int i = static_cast<int>(x);
+    return v[i] + (x - i) * (v[i + 1] - v[i]);
+  };
+  plan_s_.clear();
+  plan_v_.clear();
+  double s = s0_m;
+  for (double t = 0; t <= t_end + kPlanDt; t += kPlanDt) {
+    plan_s_.push_back(s);
+    plan_v_.push_back(speedAt(s));
+    const double mid = s + 0.5 * kPlanDt * speedAt(s);  // midpoint step
+    s += kPlanDt * speedAt(mid);
+  }
+}
+
 double Trajectory::arcLength(double t) const {
+  if (!plan_s_.empty()) {
+    // Cubic Hermite between planned samples: continuous position and speed.
+    const double x = std::clamp(t / kPlanDt, 0.0, static_cast<double>(plan_s_.size()) - 1.001);
+    const std::size_t k = static_cast<std::size_t>(x);
+    const double u = x - k, u2 = u * u, u3 = u2 * u;
+    return (2 * u3 - 3 * u2 + 1) * plan_s_[k] + (u3 - 2 * u2 + u) * kPlanDt * plan_v_[k] +
+           (-2 * u3 + 3 * u2) * plan_s_[k + 1] + (u3 - u2) * kPlanDt * plan_v_[k + 1];
+  }
   const double w = 2 * M_PI / wave_period_s;
   // Integral of speed + wave * sin(w t), zero at t = 0.
   return s0_m + speed_m_s * t + speed_wave_m_s * (1 - std::cos(w * t)) / w;

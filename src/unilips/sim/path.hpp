@@ -24,6 +24,8 @@ class Path {
   bool closed() const { return closed_; }
   // Arc length s is clamped to [0, length] (wrapped for closed paths).
   PathPoint at(double s) const;
+  // Signed curvature at s, 1/m (> 0 turning left).
+  double curvatureAt(double s) const;
 
  private:
   struct Segment {
@@ -34,6 +36,7 @@ class Path {
     double s0 = 0;         // arc length at the segment start
   };
   void add(const Eigen::Vector2d& start, double heading, double curvature, double length);
+  const struct Segment& segmentAt(double& s) const;
   std::vector<Segment> segments_;
   double length_ = 0;
   bool closed_ = false;
@@ -57,11 +60,22 @@ struct Trajectory {
   double sway_rad = 0;  // roll/pitch amplitude
   double sway_period_s = 3;
   double t_start_s = 0, t_end_s = 1e9;  // the mover exists in this interval only
+  // Drivers slow down for curves: with planSpeed(), the speed is limited so that the lateral
+  // acceleration stays below max_lateral_accel, braking and accelerating within the limits
+  // (the speed wave is then not used).
+  double max_lateral_accel_m_s2 = 3.0;
+  double max_decel_m_s2 = 2.0, max_accel_m_s2 = 1.5;
 
+  // Plans the speed profile over [0, t_end_s] (s); without it the speed is speed(t) above.
+  void planSpeed(double t_end_s);
   double arcLength(double t) const;
   Eigen::Isometry3d pose(double t) const;  // T_world_body
   Motion motion(double t) const;           // numerical derivatives of pose(t)
   bool activeAt(double t) const { return t >= t_start_s && t <= t_end_s; }
+
+ private:
+  static constexpr double kPlanDt = 0.02;  // s, step of the planned profile
+  std::vector<double> plan_s_, plan_v_;    // arc length and speed at k * kPlanDt
 };
 
 }  // namespace unilips::sim

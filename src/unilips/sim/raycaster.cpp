@@ -86,7 +86,9 @@ RayCaster::~RayCaster() {
   for (RTCGeometry g : impl_->instances) rtcReleaseGeometry(g);
 }
 
-void RayCaster::setTime(double t) { setTime(t, Eigen::Vector3d::Zero(), -1.0); }
+void RayCaster::setTime(double t) {
+  setTime(t, Eigen::Vector3d::Zero(), -1.0);
+}
 
 void RayCaster::setTime(double t, const Eigen::Vector3d& centre, double radius_m) {
   if (t == time_ && centre == centre_ && radius_m == radius_m_) return;
@@ -99,8 +101,7 @@ void RayCaster::setTime(double t, const Eigen::Vector3d& centre, double radius_m
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     if (!hide) {
       pose = a.trajectory.pose(t);
-      hide = radius_m >= 0 && (pose.translation() - centre).norm() >
-                                  radius_m + a.size_lwh.norm();
+      hide = radius_m >= 0 && (pose.translation() - centre).norm() > radius_m + a.size_lwh.norm();
     }
     if (hide && impl_->hidden[i]) continue;  // already out of the world
     Eigen::Isometry3f T = pose.cast<float>();

@@ -8,10 +8,7 @@
 
 namespace unilips::sim {
 namespace lbl = core::label;
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 void addTree(Mesh& m, const Eigen::Vector3f& base, float scale, std::mt19937_64& rng) {
   const float trunk_h = scale * uniformIn(rng, 2.2f, 3.2f);
@@ -37,7 +34,8 @@ void addStreetLight(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {
   addCylinder(m, base, 0.09f, 7.0f, 6, surfaceTag(lbl::kPole));
   const Eigen::Vector3f arm =
       base + Eigen::Vector3f(std::cos(yaw_rad), std::sin(yaw_rad), 0) * 0.9f;
-  addBox(m, arm + Eigen::Vector3f(0, 0, 6.9f), {1.8f, 0.12f, 0.1f}, yaw_rad, surfaceTag(lbl::kPole));
+  addBox(m, arm + Eigen::Vector3f(0, 0, 6.9f), {1.8f, 0.12f, 0.1f}, yaw_rad,
+         surfaceTag(lbl::kPole));
 }
 
 void addTrafficSign(Mesh& m, const Eigen::Vector3f& base, float yaw_rad, std::mt19937_64& rng) {
@@ -106,7 +104,8 @@ void addShelter(Mesh& m, const Eigen::Vector3f& base, float yaw_rad) {
 }
 
 void addBin(Mesh& m, const Eigen::Vector3f& base, std::mt19937_64& rng) {
-  addBox(m, base, {uniformIn(rng, 0.5f, 0.9f), uniformIn(rng, 0.5f, 0.8f), uniformIn(rng, 0.8f, 1.3f)},
+  addBox(m, base,
+         {uniformIn(rng, 0.5f, 0.9f), uniformIn(rng, 0.5f, 0.8f), uniformIn(rng, 0.8f, 1.3f)},
          uniformIn(rng, 0.f, 3.14f), surfaceTag(lbl::kOtherObject));
 }
 

@@ -36,6 +36,9 @@ struct WorldConfig {
   double block_m = 80;         // urban: street grid pitch
   double traffic_density = 1;  // scales the number of moving actors
   double roi_m = 150;          // static world is built within this distance of the ego route
+  // The ego slows for curves so its lateral acceleration stays below this (m/s^2); 0 keeps the
+  // speed constant through them (physically too fast in urban turns, but short loops).
+  double ego_max_lateral_accel_m_s2 = 3.0;
 };
 
 // Height of the ego body (IMU) origin above the road, m (KITTI: IMU 0.93 m, LiDAR 1.73 m).

@@ -4,17 +4,14 @@
 #include <cmath>
 
 #include "unilips/core/labels.hpp"
+#include "unilips/sim/random.hpp"
 #include "unilips/sim/street_furniture.hpp"
 #include "unilips/sim/traffic.hpp"
-#include "unilips/sim/random.hpp"
 #include "unilips/sim/world.hpp"
 
 namespace unilips::sim {
 namespace lbl = core::label;
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 World makeHighwayWorld(const WorldConfig& c) {
   std::mt19937_64 rng(c.seed * 104729 + 3);
@@ -55,7 +52,8 @@ World makeHighwayWorld(const WorldConfig& c) {
       addStreetLight(m, {x, s * (shoulder + 1.2f), 0}, s < 0 ? M_PI / 2 : -M_PI / 2);
   }
   for (float x = x0 + 150; x < x1; x += 350) {  // gantry with signs over the ego carriageway
-    for (float y : {-shoulder - 1, 1.f}) addCylinder(m, {x, y, 0}, 0.25f, 7, 8, surfaceTag(lbl::kPole));
+    for (float y : {-shoulder - 1, 1.f})
+      addCylinder(m, {x, y, 0}, 0.25f, 7, 8, surfaceTag(lbl::kPole));
     addBox(m, {x, -shoulder / 2, 6.5f}, {0.4f, shoulder + 2, 0.5f}, 0, surfaceTag(lbl::kPole));
     for (float y : {-2.f, -6.f, -10.f})
       addBox(m, {x - 0.3f, y, 4.8f}, {0.05f, 3.2f, 1.7f}, 0, surfaceTag(lbl::kTrafficSign));
@@ -70,7 +68,8 @@ World makeHighwayWorld(const WorldConfig& c) {
     }
     for (float x = x0; x < x1; x += uniformIn(rng, 80, 200))
       addBuilding(m, {x, s * uniformIn(rng, 70, 140), -0.1f},
-                  {uniformIn(rng, 15, 40), uniformIn(rng, 12, 30), uniformIn(rng, 6, 18)}, uniformIn(rng, -0.2f, 0.2f));
+                  {uniformIn(rng, 15, 40), uniformIn(rng, 12, 30), uniformIn(rng, 6, 18)},
+                  uniformIn(rng, -0.2f, 0.2f));
     for (float x = x0; x < x1; x += uniformIn(rng, 120, 300))
       addTrafficSign(m, {x, s * (shoulder + 2.0f), 0}, s < 0 ? 0.f : static_cast<float>(M_PI), rng);
   }

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "unilips/core/labels.hpp"
+#include "unilips/sim/random.hpp"
 #include "unilips/sim/street_furniture.hpp"
 #include "unilips/sim/traffic.hpp"
-#include "unilips/sim/random.hpp"
 #include "unilips/sim/world.hpp"
 
 namespace unilips::sim {
@@ -120,17 +120,18 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
       addQuad(m, at(a, side * kLaneW - 0.06f, paint(a, side * kLaneW)),
               at(a + 3, side * kLaneW - 0.06f, paint(a + 3, side * kLaneW)),
               at(a + 3, side * kLaneW + 0.06f, paint(a + 3, side * kLaneW)),
-              at(a, side * kLaneW + 0.06f, paint(a, side * kLaneW)),
-              surfaceTag(lbl::kLaneMarking));
+              at(a, side * kLaneW + 0.06f, paint(a, side * kLaneW)), surfaceTag(lbl::kLaneMarking));
     // Parked cars along the parking lane, dense as along a real curb.
     for (float a = a0 + 6; a + 5 < a1; a += uniformIn(rng, 5.6f, 7.0f)) {
       if (uniformIn(rng, 0, 1) > kParkedShare) continue;
       const uint16_t id = ids.take();
       Trajectory parked;
-      parked.path = Path::line(at(a, side * 8.25f).head<2>().cast<double>(),
-                               yaw_axis + (side > 0 ? M_PI : 0) + uniformIn(rng, -0.05f, 0.05f), 1.0);
+      parked.path =
+          Path::line(at(a, side * 8.25f).head<2>().cast<double>(),
+                     yaw_axis + (side > 0 ? M_PI : 0) + uniformIn(rng, -0.05f, 0.05f), 1.0);
       parked.speed_m_s = 0;
-      Actor car = makeActor(id, uniformIn(rng, 0, 1) < 0.06f ? lbl::kTruck : lbl::kCar, parked, rng);
+      Actor car =
+          makeActor(id, uniformIn(rng, 0, 1) < 0.06f ? lbl::kTruck : lbl::kCar, parked, rng);
       if (car.label == lbl::kTruck) car.size_lwh = {5.5f, 2.1f, 2.4f};  // delivery van
       Mesh body = car.label == lbl::kTruck ? carMesh(car.size_lwh, car.label, id) : car.mesh;
       const Eigen::Isometry3f T = car.trajectory.pose(0).cast<float>();
@@ -141,15 +142,18 @@ void addStreetSegment(Mesh& m, int axis, float fixed, float a0, float a1, std::m
     }
     // Sidewalk furniture on the outer strip (pedestrians walk at 9.9..10.9).
     for (float a = a0 + uniformIn(rng, 2, 8); a < a1 - 2; a += uniformIn(rng, 8, 14))
-      if (uniformIn(rng, 0, 1) < 0.7f) addTree(m, at(a, side * 12.3f, kCurbH), uniformIn(rng, 0.8f, 1.2f), rng);
+      if (uniformIn(rng, 0, 1) < 0.7f)
+        addTree(m, at(a, side * 12.3f, kCurbH), uniformIn(rng, 0.8f, 1.2f), rng);
     for (float a = a0 + 4; a < a1 - 2; a += 30)
       addStreetLight(m, at(a + 1.5f, side * 12.6f, kCurbH),
                      yaw_axis + (side > 0 ? -M_PI / 2 : M_PI / 2));
     if (uniformIn(rng, 0, 1) < 0.6f)
       addTrafficSign(m, at(side > 0 ? a0 + 2.5f : a1 - 2.5f, side * 12.7f, kCurbH),
                      yaw_axis + (side > 0 ? 0.f : static_cast<float>(M_PI)), rng);
-    if (uniformIn(rng, 0, 1) < 0.5f) addBin(m, at(uniformIn(rng, a0 + 5, a1 - 5), side * 12.6f, kCurbH), rng);
-    if (uniformIn(rng, 0, 1) < 0.15f) addShelter(m, at((a0 + a1) / 2, side * 12.2f, kCurbH), yaw_axis);
+    if (uniformIn(rng, 0, 1) < 0.5f)
+      addBin(m, at(uniformIn(rng, a0 + 5, a1 - 5), side * 12.6f, kCurbH), rng);
+    if (uniformIn(rng, 0, 1) < 0.15f)
+      addShelter(m, at((a0 + a1) / 2, side * 12.2f, kCurbH), yaw_axis);
   }
   // Centre line in 2 m pieces following the crown.
   for (float a = a0; a < a1 - 0.1f; a += 2.f) {
@@ -168,7 +172,8 @@ void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& 
   if (park || plaza) {
     const int n = static_cast<int>((x1 - x0) * (y1 - y0) / (plaza ? 300.f : 90.f));
     for (int k = 0; k < n; ++k) {
-      const Eigen::Vector3f p(uniformIn(rng, x0 + 3, x1 - 3), uniformIn(rng, y0 + 3, y1 - 3), kCurbH);
+      const Eigen::Vector3f p(uniformIn(rng, x0 + 3, x1 - 3), uniformIn(rng, y0 + 3, y1 - 3),
+                              kCurbH);
       if (uniformIn(rng, 0, 1) < 0.6f)
         addTree(m, p, uniformIn(rng, 0.9f, 1.5f), rng);
       else
@@ -187,7 +192,8 @@ void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& 
     const Eigen::Vector2f d = (b - a).normalized(), in(-d.y(), d.x());
     const float len = (b - a).norm(), yaw = std::atan2(d.y(), d.x());
     for (float s = uniformIn(rng, 0, 4); s < len - 6;) {
-      const float w = std::min(uniformIn(rng, 8, 26), len - s), depth = uniformIn(rng, 10, max_depth);
+      const float w = std::min(uniformIn(rng, 8, 26), len - s),
+                  depth = uniformIn(rng, 10, max_depth);
       const float setback = uniformIn(rng, 1.f, 9.f);  // front yards
       const Eigen::Vector2f c = a + d * (s + w / 2) + in * (setback + depth / 2);
       addBuilding(m, {c.x(), c.y(), kCurbH}, {w, depth, uniformIn(rng, 6, 22)}, yaw);
@@ -196,7 +202,8 @@ void addBlock(Mesh& m, float x0, float y0, float x1, float y1, std::mt19937_64& 
       const Eigen::Vector2f g0 = a + d * s + in * 0.4f,
                             g1 = a + d * std::min(s + gap, len) + in * 0.4f;
       if (uniformIn(rng, 0, 1) < 0.5f)
-        addFence(m, {g0.x(), g0.y(), kCurbH}, {g1.x(), g1.y(), kCurbH}, uniformIn(rng, 1.2f, 2.f), false);
+        addFence(m, {g0.x(), g0.y(), kCurbH}, {g1.x(), g1.y(), kCurbH}, uniformIn(rng, 1.2f, 2.f),
+                 false);
       else if (gap > 2.5f)
         addBush(m, {(g0.x() + g1.x()) / 2, (g0.y() + g1.y()) / 2, kCurbH}, 1.0f, rng);
       s += gap;
@@ -217,7 +224,11 @@ World makeUrbanWorld(const WorldConfig& c) {
   world.ego.speed_m_s = speed;
   world.ego.speed_wave_m_s = 0.12 * speed;
   world.ego.z_m = kEgoBodyHeight;
-  world.ego.sway_rad = 0.008;  // body roll / pitch, rad
+  world.ego.sway_rad = 0.008;              // body roll / pitch, rad
+  if (c.ego_max_lateral_accel_m_s2 > 0) {  // slow down for the turns
+    world.ego.max_lateral_accel_m_s2 = c.ego_max_lateral_accel_m_s2;
+    world.ego.planSpeed(c.duration_s + 1.0);
+  }
 
   // Region of interest: every grid element within roi_m of the driven part of the route.
   std::vector<Eigen::Vector2d> route;

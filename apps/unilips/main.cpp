@@ -86,11 +86,17 @@ int main(int argc, char** argv) {
   run->add_flag(
       "--no-imu", [&](int64_t) { run_config.lidar.use_imu = false; }, "Ignore the IMU");
   run->add_option("--max-range", run_config.lidar.odometry.max_range_m, "Odometry max range, m")
+
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   run->add_option("--voxel", run_config.lidar.odometry.voxel_m, "Odometry map voxel, m")
+
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   run->add_option("--mos-window", run_config.lidar.mos.window,
                   "f_mos neighbouring scans on each side")
+
+      ->check(CLI::Range(0, 50))
       ->capture_default_str();
   run->add_flag("--overwrite", run_config.overwrite,
                 "Replace OUT if it is an earlier run's output");

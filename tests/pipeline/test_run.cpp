@@ -96,8 +96,8 @@ TEST(Run, EmptyFrameIsSkipped) {
   c.world.seed = 4;
   sim::simulate(c, drive);
   { std::ofstream(drive / "velodyne_points/data/0000000006.bin", std::ios::trunc); }
-  fs::remove(drive / "gt/labels/0000000006.label");
-  pipeline::runPipeline(drive, out, {});
+  // Its label file stays: scoring must not trip over it either.
+  pipeline::runPipeline(drive, out.string() + "/", {});  // a trailing slash is fine too
   const auto poses = io::readKittiPoses(out / "poses/odometry.txt");
   const auto gt = io::readKittiPoses(drive / "gt/poses.txt");
   ASSERT_EQ(poses.size(), 12u);

@@ -2,8 +2,16 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace unilips::core {
+
+VoxelHashMap::VoxelHashMap(double voxel_size_m, std::size_t max_points_per_voxel)
+    : voxel_size_m_(voxel_size_m), max_points_(max_points_per_voxel) {
+  if (!(voxel_size_m > 0) || max_points_per_voxel == 0)
+    throw std::invalid_argument(
+        "VoxelHashMap: the voxel size and points per voxel must be positive");
+}
 
 Voxel VoxelHashMap::voxelOf(const Eigen::Vector3f& p) const {
   return Voxel(static_cast<int>(std::floor(p.x() / voxel_size_m_)),

@@ -22,8 +22,8 @@ struct VoxelHash {
 
 class VoxelHashMap {
  public:
-  explicit VoxelHashMap(double voxel_size_m, std::size_t max_points_per_voxel = 20)
-      : voxel_size_m_(voxel_size_m), max_points_(max_points_per_voxel) {}
+  // Throws std::invalid_argument unless voxel_size_m > 0 and max_points_per_voxel > 0.
+  explicit VoxelHashMap(double voxel_size_m, std::size_t max_points_per_voxel = 20);
 
   Voxel voxelOf(const Eigen::Vector3f& p) const;
   void add(const std::vector<Eigen::Vector3f>& points);

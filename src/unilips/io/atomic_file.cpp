@@ -67,4 +67,15 @@ std::string readFileBytes(const fs::path& path) {
   return bytes;
 }
 
+std::filesystem::path folderPath(const std::filesystem::path& out) {
+  std::filesystem::path p = out.lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();
+  return p;
+}
+
+std::filesystem::path partialPath(const std::filesystem::path& out) {
+  const std::filesystem::path p = folderPath(out);
+  return p.parent_path() / (p.filename().string() + ".partial");
+}
+
 }  // namespace unilips::io

@@ -15,6 +15,12 @@ void writeFileAtomic(const std::filesystem::path& path, const void* data, std::s
 void writeTextAtomic(const std::filesystem::path& path, std::string_view text);
 
 // Reads a whole file into memory; throws InputError ("cannot open") when it cannot be read.
+// The staging folder for an output folder built whole and renamed when complete: OUT.partial
+// beside OUT (a trailing slash in OUT is ignored).
+std::filesystem::path partialPath(const std::filesystem::path& out);
+// OUT without a trailing slash (the name the finished folder gets).
+std::filesystem::path folderPath(const std::filesystem::path& out);
+
 std::string readFileBytes(const std::filesystem::path& path);
 
 }  // namespace unilips::io

@@ -70,7 +70,8 @@ Eigen::Isometry3d Odometry::predictedDelta(const FrameInput& frame, bool& used_i
     // Constant velocity, rescaled from the last frame interval to one sweep period.
     const Eigen::Isometry3d last = poses_[n - 2].inverse() * poses_[n - 1];
     const double dt = frame_times_[n - 1] - frame_times_[n - 2];
-    delta = dt > 1e-6 ? core::interpolate(Eigen::Isometry3d::Identity(), last, frame.period_s / dt) : last;
+    delta = dt > 1e-6 ? core::interpolate(Eigen::Isometry3d::Identity(), last, frame.period_s / dt)
+                      : last;
   }
   Eigen::Matrix3d R;
   if (!imu_.empty() &&
@@ -81,17 +82,16 @@ Eigen::Isometry3d Odometry::predictedDelta(const FrameInput& frame, bool& used_i
   return delta;
 }
 
-Eigen::Isometry3d Odometry::skipFrame(double t_frame_s, double period_s) {
-  FrameInput frame;
-  frame.period_s = period_s;
+Eigen::Isometry3d Odometry::skipFrame(const FrameInput& frame) {
   bool used_imu = false;
   const Eigen::Isometry3d delta = predictedDelta(frame, used_imu);
+  const double t_frame = frame.t_start_s + frame.t_ref_s;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   if (!poses_.empty())
     pose = poses_.back() * core::interpolate(Eigen::Isometry3d::Identity(), delta,
-                                             (t_frame_s - frame_times_.back()) / period_s);
+                                             (t_frame - frame_times_.back()) / frame.period_s);
   poses_.push_back(pose);
-  frame_times_.push_back(t_frame_s);
+  frame_times_.push_back(t_frame);
   return pose;
 }
 
@@ -110,7 +110,8 @@ FrameResult Odometry::registerFrame(const FrameInput& frame) {
   Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
   if (!poses_.empty()) {
     const double dt = t_frame - frame_times_.back();
-    initial = poses_.back() * core::interpolate(Eigen::Isometry3d::Identity(), delta, dt / frame.period_s);
+    initial = poses_.back() *
+              core::interpolate(Eigen::Isometry3d::Identity(), delta, dt / frame.period_s);
   }
   const double sigma = threshold() / 3.0;
   out.threshold_m = 3.0 * sigma;
@@ -137,7 +138,8 @@ FrameResult Odometry::registerFrame(const FrameInput& frame) {
       (out.T_world_lidar.translation() - poses_.back().translation()).norm() >
           config_.min_motion_m * (t_frame - frame_times_.back()) / frame.period_s) {
     const double theta = Eigen::AngleAxisd(deviation.rotation()).angle();
-    const double err = 2.0 * config_.max_range_m * std::sin(theta / 2.0) + deviation.translation().norm();
+    const double err =
+        2.0 * config_.max_range_m * std::sin(theta / 2.0) + deviation.translation().norm();
     model_error_sq_sum_ += err * err;
     ++model_error_count_;
   }

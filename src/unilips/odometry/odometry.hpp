@@ -15,12 +15,12 @@
 namespace unilips::odometry {
 
 struct OdometryConfig {
-  double max_range_m = 100.0;     // points farther are dropped (and the map is kept this wide)
-  double min_range_m = 3.0;       // points nearer are dropped (ego car, rack)
-  double voxel_m = 1.0;           // map voxel; the registration source uses 1.5x, the map 0.5x
+  double max_range_m = 100.0;  // points farther are dropped (and the map is kept this wide)
+  double min_range_m = 3.0;    // points nearer are dropped (ego car, rack)
+  double voxel_m = 1.0;        // map voxel; the registration source uses 1.5x, the map 0.5x
   std::size_t max_points_per_voxel = 20;
   double initial_threshold_m = 2.0;  // correspondence threshold before any motion was seen
-  double min_motion_m = 0.1;      // model errors are collected only once the ego moved this far
+  double min_motion_m = 0.1;         // model errors are collected only once the ego moved this far
   bool deskew = true;
   // Ground points (within ground_band_m of the road height found under the sensor) are
   // registered point-to-plane along the up axis; false = plain point-to-point everywhere.
@@ -51,9 +51,9 @@ class Odometry {
   // IMU samples (IMU frame) and the IMU -> LiDAR transform; used for the rotation prior.
   void setImu(std::vector<core::ImuSample> imu, const Eigen::Isometry3d& T_lidar_imu);
   FrameResult registerFrame(const FrameInput& frame);
-  // A frame without usable points (unreadable or empty): its pose is the constant-velocity
-  // prediction and the map is left as it is.
-  Eigen::Isometry3d skipFrame(double t_frame_s, double period_s);
+  // A frame without usable points (unreadable or empty; frame.cloud is not read): its pose is
+  // the constant-velocity prediction and the map is left as it is.
+  Eigen::Isometry3d skipFrame(const FrameInput& frame);
   const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
   const core::VoxelHashMap& localMap() const { return map_; }
 

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 
@@ -69,7 +70,7 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq, const LidarB
       // Documented policy: an unreadable or empty scan is skipped with a warning; its pose is
       // predicted and it gets no moving flags.
       spdlog::warn("skipping frame {}: {}", seq.frameName(i), e.what());
-      poses.push_back(odo.skipFrame(in.t_start_s + in.t_ref_s, in.period_s));
+      poses.push_back(odo.skipFrame(in));
       if (progress) progress("odometry", i + 1, n);
       continue;
     }
@@ -98,7 +99,7 @@ std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
     core::PointCloud cloud;
     dynamics::RangeImage image;
   };
-  const int n = static_cast<int>(seq.numFrames()), w = config.window;
+  const int n = static_cast<int>(seq.numFrames()), w = std::max(0, config.window);
   const dynamics::RangeImageConfig ric = dynamics::rangeImageConfig(config);
   std::deque<Slot> window;  // scans first..first + size - 1
   int first = 0;

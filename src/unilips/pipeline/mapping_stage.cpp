@@ -22,6 +22,7 @@ eval::MapScores scoreMap(const io::Sequence& seq,
   std::vector<uint8_t> gt_dynamic;
   has_labels = false;
   for (std::size_t i = 0; i < scans.size(); ++i) {
+    if (scans[i].empty()) continue;  // a skipped frame: its labels cannot be checked
     const auto labels = seq.labels(i);
     if (!labels || labels->size() != scans[i].size()) continue;
     has_labels = true;

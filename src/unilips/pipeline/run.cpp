@@ -15,8 +15,9 @@
 namespace unilips::pipeline {
 namespace fs = std::filesystem;
 
-RunSummary runPipeline(const fs::path& input, const fs::path& out, const RunConfig& config,
+RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const RunConfig& config,
                        const Progress& progress) {
+  const fs::path out = io::folderPath(out_arg);
   if (fs::exists(out) && !config.overwrite)
     throw std::runtime_error(out.string() + ": already exists (pass --overwrite to replace it)");
   if (fs::exists(out) && !fs::exists(out / "run.yaml") && !fs::is_empty(out))
@@ -24,7 +25,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out, const RunConf
                              ": exists and is not a unilips run; refusing to replace it");
   const auto seq = io::openSequence(input);
   if (seq->numFrames() == 0) throw std::runtime_error(input.string() + ": no LiDAR frames");
-  const fs::path tmp = out.string() + ".partial";
+  const fs::path tmp = io::partialPath(out);
   fs::remove_all(tmp);
   fs::create_directories(tmp);
 

@@ -51,7 +51,8 @@ World worldFor(const SimConfig& config) {
   return makeWorld(wc);
 }
 
-SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress& progress) {
+SimSummary simulate(const SimConfig& config, const fs::path& out_arg, const Progress& progress) {
+  const fs::path out = io::folderPath(out_arg);
   const auto wall0 = std::chrono::steady_clock::now();
   if (config.frames <= 0) throw std::invalid_argument("frames must be positive");
   if (fs::exists(out) && !config.overwrite)
@@ -60,7 +61,7 @@ SimSummary simulate(const SimConfig& config, const fs::path& out, const Progress
   if (fs::exists(out) && !fs::exists(out / "sim.yaml") && !fs::is_empty(out))
     throw std::runtime_error(out.string() +
                              ": exists and is not a simulator output; refusing to replace it");
-  const fs::path tmp = out.string() + ".partial";
+  const fs::path tmp = io::partialPath(out);
   fs::remove_all(tmp);
   fs::create_directories(tmp);
 

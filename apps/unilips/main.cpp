@@ -87,11 +87,11 @@ int main(int argc, char** argv) {
       "--no-imu", [&](int64_t) { run_config.lidar.use_imu = false; }, "Ignore the IMU");
   run->add_option("--max-range", run_config.lidar.odometry.max_range_m, "Odometry max range, m")
 
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
   run->add_option("--voxel", run_config.lidar.odometry.voxel_m, "Odometry map voxel, m")
 
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.05, 10.0))
       ->capture_default_str();
   run->add_option("--mos-window", run_config.lidar.mos.window,
                   "f_mos neighbouring scans on each side")

@@ -2,6 +2,7 @@
 // frames: outputs written in the documented layout, metrics against the ground truth.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -104,6 +105,37 @@ TEST(Run, EmptyFrameIsSkipped) {
   EXPECT_LT((poses[6].translation() - gt[6].translation()).norm(), 0.2);  // predicted
   EXPECT_LT((poses[11].translation() - gt[11].translation()).norm(), 0.2);
   EXPECT_EQ(fs::file_size(out / "mos_init/0000000006.label"), 0u);
+  fs::remove_all(drive);
+  fs::remove_all(out);
+}
+
+// Odd input: frames missing from the log (a jump of 0.3 s) are bridged by the constant-velocity
+// prediction scaled to the gap; the run goes on and the trajectory stays on track.
+TEST(Run, JumpInTheLogIsBridged) {
+  const fs::path drive = tempPath("jump"), out = tempPath("jump_out");
+  sim::SimConfig c;
+  c.frames = 20;
+  c.camera = false;
+  c.world.seed = 6;
+  sim::simulate(c, drive);
+  for (const char* name : {"0000000008", "0000000009", "0000000010"}) {
+    fs::remove(drive / "velodyne_points/data" / (std::string(name) + ".bin"));
+    fs::remove(drive / "gt/labels" / (std::string(name) + ".label"));
+  }
+  for (const char* file : {"timestamps.txt", "timestamps_start.txt", "timestamps_end.txt"}) {
+    const fs::path p = drive / "velodyne_points" / file;
+    std::ifstream in(p);
+    std::string line, kept;
+    for (int i = 0; std::getline(in, line); ++i)
+      if (i < 8 || i > 10) kept += line + "\n";
+    in.close();
+    std::ofstream(p) << kept;
+  }
+  pipeline::runPipeline(drive, out, {});
+  const auto m = readJson(out / "metrics.json");
+  EXPECT_EQ(io::readKittiPoses(out / "poses/odometry.txt").size(), 17u);
+  std::printf("jump of 0.4 s bridged: ATE %.3f m\n", m["odometry.ate_m"].get<double>());
+  EXPECT_LE(m["odometry.ate_m"].get<double>(), 0.2);
   fs::remove_all(drive);
   fs::remove_all(out);
 }

@@ -27,6 +27,9 @@ struct Drive {
   std::vector<std::vector<Eigen::Vector3f>> scans;  // deskewed by f_pose
   std::vector<std::vector<uint8_t>> moving;         // ground truth
   std::vector<Eigen::Isometry3d> odometry, truth;   // T_lidar0_lidar
+  std::vector<core::ImuSample> imu;                 // the drive's 100 Hz IMU
+  Eigen::Matrix3d R_lidar_imu = Eigen::Matrix3d::Identity();
+  std::vector<double> frame_times;  // log clock
   double odometry_s = 0;
 };
 
@@ -48,6 +51,9 @@ const Drive& loopDrive() {
     const auto seq = io::openSequence(dir);
     Drive d;
     d.truth = io::readKittiPoses(dir / "gt/poses.txt");
+    d.imu = seq->imu();
+    d.R_lidar_imu = seq->T_lidar_imu().rotation();
+    for (std::size_t i = 0; i < seq->numFrames(); ++i) d.frame_times.push_back(seq->frameTime(i));
     odometry::Odometry odo;
     odo.setImu(seq->imu(), seq->T_lidar_imu());  // without the gyro f_pose loses the 12 m/s turns
     const auto t0 = std::chrono::steady_clock::now();
@@ -181,4 +187,24 @@ TEST(MappingSim, StaticMapOfTheKeyframes) {
   EXPECT_GT(map.points.size(), 10000u);
   EXPECT_LT(map.points.size(), in);
   for (const auto& o : map.observed_by) ASSERT_FALSE(o.empty());
+}
+
+// The inertial prior alone (no loop closure): gyro rotation edges between keyframes take out a
+// heading drift of the odometry.
+TEST(MappingSim, GyroEdgesRemoveYawDriftWithoutLoops) {
+  const Drive& d = loopDrive();
+  const auto drifted = withYawDrift(d.odometry, 0.05 * M_PI / 180);
+  mapping::MappingConfig cfg;
+  cfg.scan_to_map = false;
+  cfg.loop.loop_radius_m = 0;  // no loop candidates
+  mapping::InertialPrior inertial{&d.imu, d.R_lidar_imu, &d.frame_times};
+  const auto r = mapping::refine(d.scans, d.moving, drifted, cfg, inertial);
+  const auto plain = mapping::refine(d.scans, d.moving, drifted, cfg);
+  std::printf("gyro edges: %d; end point drifted %.3f m, graph without IMU %.3f m, with %.3f m\n",
+              r.inertial_edges, endPointError(drifted, d.truth),
+              endPointError(plain.T_world_scan, d.truth), endPointError(r.T_world_scan, d.truth));
+  EXPECT_TRUE(r.loops.empty());
+  EXPECT_GT(r.inertial_edges, 40);
+  EXPECT_LT(endPointError(r.T_world_scan, d.truth), 0.4 * endPointError(drifted, d.truth));
+  EXPECT_LT(ate(r.T_world_scan, d.truth), 0.5 * ate(drifted, d.truth));
 }

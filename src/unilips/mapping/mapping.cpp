@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "unilips/core/se3.hpp"
+#include "unilips/odometry/deskew.hpp"
 
 namespace unilips::mapping {
 namespace {
@@ -30,7 +31,8 @@ void refineKeyframes(std::vector<Keyframe>& kfs, const MappingConfig& config) {
 }
 
 PoseGraph buildGraph(const std::vector<Keyframe>& kfs, const std::vector<LoopEdge>& loops,
-                     const MappingConfig& config) {
+                     const MappingConfig& config, const InertialPrior& inertial,
+                     int* inertial_edges) {
   PoseGraph g;
   for (const auto& kf : kfs) g.nodes.push_back(kf.T_world);
   const Matrix6d odo_info =
@@ -40,6 +42,25 @@ PoseGraph buildGraph(const std::vector<Keyframe>& kfs, const std::vector<LoopEdg
     g.edges.push_back({k - 1, k, kfs[k - 1].T_world.inverse() * kfs[k].T_world, odo_info, false});
   for (const auto& l : loops)
     g.edges.push_back({l.candidate, l.query, l.T_candidate_query, loop_info, true});
+  if (inertial.imu && inertial.frame_times) {
+    for (int k = 1; k < static_cast<int>(kfs.size()); ++k) {
+      if (static_cast<std::size_t>(kfs[k].frame) >= inertial.frame_times->size()) break;
+      const double ta = (*inertial.frame_times)[kfs[k - 1].frame];
+      const double tb = (*inertial.frame_times)[kfs[k].frame];
+      Eigen::Matrix3d R;
+      if (tb <= ta || !odometry::gyroRotation(*inertial.imu, ta, tb - ta, inertial.R_lidar_imu, R))
+        continue;
+      // Rotation measured; translation left to the other edges (a negligible weight).
+      Eigen::Isometry3d T = kfs[k - 1].T_world.inverse() * kfs[k].T_world;
+      T.linear() = R;
+      const double sigma = inertial.sigma_rad + inertial.sigma_rad_per_s * (tb - ta);
+      Matrix6d info = Matrix6d::Zero();
+      info.diagonal() << 1e-8, 1e-8, 1e-8, 1 / (sigma * sigma), 1 / (sigma * sigma),
+          1 / (sigma * sigma);
+      g.edges.push_back({k - 1, k, T, info, false});
+      if (inertial_edges) ++*inertial_edges;
+    }
+  }
   return g;
 }
 
@@ -61,7 +82,7 @@ std::vector<int> selectKeyframes(const std::vector<Eigen::Isometry3d>& poses,
 MappingResult refine(const std::vector<std::vector<Eigen::Vector3f>>& scans,
                      const std::vector<std::vector<uint8_t>>& moving,
                      const std::vector<Eigen::Isometry3d>& T_world_scan_odometry,
-                     const MappingConfig& config) {
+                     const MappingConfig& config, const InertialPrior& inertial) {
   const auto t_total = Clock::now();
   if (moving.size() != scans.size() || T_world_scan_odometry.size() != scans.size())
     throw std::invalid_argument("mapping::refine: scans, moving flags and poses differ in size");
@@ -92,7 +113,7 @@ MappingResult refine(const std::vector<std::vector<Eigen::Vector3f>>& scans,
   result.timings.loops_s = since(t0);
 
   t0 = Clock::now();
-  PoseGraph graph = buildGraph(kfs, result.loops, config);
+  PoseGraph graph = buildGraph(kfs, result.loops, config, inertial, &result.inertial_edges);
   result.graph = optimize(graph, config.graph);
   result.timings.graph_s = since(t0);
 

@@ -52,7 +52,15 @@ MappingStageResult runMapping(const io::Sequence& seq,
                               const MappingStageConfig& config) {
   MappingStageResult r;
   auto t0 = std::chrono::steady_clock::now();
-  r.refined = mapping::refine(scans, moving, poses, config.mapping);
+  std::vector<double> frame_times(seq.numFrames());
+  for (std::size_t i = 0; i < frame_times.size(); ++i) frame_times[i] = seq.frameTime(i);
+  mapping::InertialPrior inertial;
+  if (config.use_imu && !seq.imu().empty()) {
+    inertial.imu = &seq.imu();
+    inertial.R_lidar_imu = seq.T_lidar_imu().rotation();
+    inertial.frame_times = &frame_times;
+  }
+  r.refined = mapping::refine(scans, moving, poses, config.mapping, inertial);
   // Poses relative to the first scan, as the odometry's.
   const Eigen::Isometry3d T0inv = r.refined.T_world_scan.front().inverse();
   for (auto& p : r.refined.T_world_scan) p = T0inv * p;

@@ -36,6 +36,7 @@ void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& r, Met
   m["runtime.mapping_s"] = r.mapping_s;
   m["runtime.static_map_s"] = r.map_s;
   m["mapping.loops"] = static_cast<double>(r.refined.loops.size());
+  m["mapping.inertial_edges"] = static_cast<double>(r.refined.inertial_edges);
   m["map.points"] = static_cast<double>(r.map.points.size());
   m["map.removed_seen_through"] = static_cast<double>(r.cleaned.removed);
   if (const auto ref = seq.referencePoses(); ref && ref->size() == r.refined.T_world_scan.size()) {

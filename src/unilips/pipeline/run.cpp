@@ -38,8 +38,10 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     io::writeLabels(tmp / "mos_init" / (seq->frameName(i) + ".label"), words);
   }
   if (progress) progress("mapping", 0, 1);
+  MappingStageConfig mapping_config = config.mapping;
+  mapping_config.use_imu = mapping_config.use_imu && config.lidar.use_imu;
   const MappingStageResult mapped =
-      runMapping(*seq, lidar.deskewed, lidar.moving, lidar.poses, config.mapping);
+      runMapping(*seq, lidar.deskewed, lidar.moving, lidar.poses, mapping_config);
   if (progress) progress("mapping", 1, 1);
   io::writeKittiPoses(tmp / "poses" / "refined.txt", mapped.refined.T_world_scan);
   std::vector<uint32_t> observations(mapped.map.points.size());

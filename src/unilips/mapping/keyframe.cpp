@@ -6,24 +6,6 @@
 #include <limits>
 
 namespace unilips::mapping {
-namespace {
-
-// Road height under the sensor (sensor frame, m): the most populated 10 cm bin of z among the
-// points 4-20 m away horizontally and below the sensor (as in f_pose). NaN when too few.
-double groundHeight(const std::vector<Eigen::Vector3f>& pts) {
-  constexpr double kBin = 0.1, kLow = -4.0;
-  std::array<int, 40> hist{};
-  for (const auto& p : pts) {
-    const float r2 = p.x() * p.x() + p.y() * p.y();
-    if (r2 < 16.f || r2 > 400.f || p.z() >= 0.f || p.z() < kLow) continue;
-    ++hist[static_cast<std::size_t>((p.z() - kLow) / kBin)];
-  }
-  const auto best = std::max_element(hist.begin(), hist.end());
-  if (*best < 50) return std::numeric_limits<double>::quiet_NaN();
-  return kLow + (static_cast<double>(best - hist.begin()) + 0.5) * kBin;
-}
-
-}  // namespace
 
 Keyframe makeKeyframe(int frame, const std::vector<Eigen::Vector3f>& scan,
                       const std::vector<uint8_t>& moving, const Eigen::Isometry3d& T_world,
@@ -43,7 +25,7 @@ Keyframe makeKeyframe(int frame, const std::vector<Eigen::Vector3f>& scan,
   kf.points = core::voxelDownsample(kept, config.point_voxel_m);
   kf.source = core::voxelDownsample(kf.points, config.source_voxel_m);
   kf.source_on_ground.assign(kf.source.size(), 0);
-  const double z = groundHeight(kf.points);
+  const double z = odometry::groundHeight(kf.points);
   if (config.ground_as_plane && std::isfinite(z))
     for (std::size_t i = 0; i < kf.source.size(); ++i)
       kf.source_on_ground[i] = std::abs(kf.source[i].z() - z) < config.ground_band_m;

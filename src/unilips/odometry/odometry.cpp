@@ -30,21 +30,6 @@ std::vector<Eigen::Vector3f> transformed(const std::vector<Eigen::Vector3f>& pts
   return out;
 }
 
-// Road height under the sensor (sensor frame, m): the most populated 10 cm bin of z among the
-// points 4-20 m away horizontally and below the sensor. NaN when there are too few.
-double groundHeight(const std::vector<Eigen::Vector3f>& pts) {
-  constexpr double kBin = 0.1, kLow = -4.0;
-  std::vector<int> hist(40, 0);
-  for (const auto& p : pts) {
-    const float r2 = p.x() * p.x() + p.y() * p.y();
-    if (r2 < 16.f || r2 > 400.f || p.z() >= 0.f || p.z() < kLow) continue;
-    ++hist[static_cast<std::size_t>((p.z() - kLow) / kBin)];
-  }
-  const auto best = std::max_element(hist.begin(), hist.end());
-  if (*best < 50) return std::numeric_limits<double>::quiet_NaN();
-  return kLow + (static_cast<double>(best - hist.begin()) + 0.5) * kBin;
-}
-
 }  // namespace
 
 Odometry::Odometry(OdometryConfig config)

@@ -3,6 +3,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <algorithm>
+#include <limits>
+
 #include "unilips/core/se3.hpp"
 
 namespace unilips::odometry {
@@ -54,6 +57,19 @@ NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core
 }
 
 }  // namespace
+
+double groundHeight(const std::vector<Eigen::Vector3f>& pts) {
+  constexpr double kBin = 0.1, kLow = -4.0;
+  std::vector<int> hist(40, 0);
+  for (const auto& p : pts) {
+    const float r2 = p.x() * p.x() + p.y() * p.y();
+    if (r2 < 16.f || r2 > 400.f || p.z() >= 0.f || p.z() < kLow) continue;
+    ++hist[static_cast<std::size_t>((p.z() - kLow) / kBin)];
+  }
+  const auto best = std::max_element(hist.begin(), hist.end());
+  if (*best < 50) return std::numeric_limits<double>::quiet_NaN();
+  return kLow + (static_cast<double>(best - hist.begin()) + 0.5) * kBin;
+}
 
 IcpResult alignPointToPoint(const std::vector<Eigen::Vector3f>& source,
                             const core::VoxelHashMap& map, const Eigen::Isometry3d& initial,

@@ -9,6 +9,10 @@
 
 namespace unilips::odometry {
 
+// Road height under the sensor (sensor frame, m): the most populated 10 cm bin of z among the
+// points 4-20 m away horizontally and below the sensor. NaN when there are too few.
+double groundHeight(const std::vector<Eigen::Vector3f>& pts);
+
 struct IcpConfig {
   int max_iterations = 500;
   double convergence_m = 1e-4;  // stop when the update is smaller (translation + rotation, rad)

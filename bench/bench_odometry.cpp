@@ -8,6 +8,7 @@
 #include "unilips/io/sequence.hpp"
 #include "unilips/odometry/deskew.hpp"
 #include "unilips/odometry/odometry.hpp"
+#include "unilips/pipeline/lidar_branch.hpp"
 #include "unilips/sim/simulator.hpp"
 
 using namespace unilips;
@@ -17,8 +18,9 @@ const std::filesystem::path kDrive =
     std::filesystem::path(UNILIPS_DATA_DIR) / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
 
 odometry::FrameInput inputFor(const io::Sequence& seq, std::size_t i, const core::PointCloud& c) {
-  const auto sweep = *seq.sweepTimes(i);
-  return {&c, sweep.first, sweep.second - sweep.first, seq.frameTime(i) - sweep.first};
+  odometry::FrameInput in = pipeline::frameTiming(seq, i);
+  in.cloud = &c;
+  return in;
 }
 }  // namespace
 

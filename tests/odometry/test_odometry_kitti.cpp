@@ -4,8 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "odometry_runner.hpp"
 #include "unilips/eval/odometry.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/lidar_branch.hpp"
 
 using namespace unilips;
 
@@ -16,8 +17,9 @@ const std::filesystem::path kDrive = std::filesystem::path(UNILIPS_DATA_DIR) /
 
 TEST(OdometryKitti, Drive0013MatchesOxts) {
   const auto seq = io::openSequence(kDrive);
-  odometry::Odometry odo;
-  const auto est = odometry::testing::runOdometry(*seq, odo);
+  pipeline::LidarBranchConfig cfg_no_imu;
+  cfg_no_imu.use_imu = false;  // LiDAR only, as KISS-ICP
+  const auto est = pipeline::runOdometry(*seq, cfg_no_imu);
   const auto ref = *seq->referencePoses();
   ASSERT_EQ(est.size(), ref.size());
   eval::OdometryEvalConfig cfg;

@@ -4,9 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "odometry_runner.hpp"
 #include "unilips/eval/odometry.hpp"
 #include "unilips/io/poses_file.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/lidar_branch.hpp"
 #include "unilips/sim/simulator.hpp"
 
 using namespace unilips;
@@ -35,9 +36,9 @@ struct Cleanup {
 
 eval::OdometryErrors runOn(bool use_imu) {
   const auto seq = io::openSequence(simulatedDrive());
-  odometry::Odometry odo;
-  if (use_imu) odo.setImu(seq->imu(), seq->T_lidar_imu());
-  const auto est = odometry::testing::runOdometry(*seq, odo);
+  pipeline::LidarBranchConfig lidar;
+  lidar.use_imu = use_imu;
+  const auto est = pipeline::runOdometry(*seq, lidar);
   const auto gt = io::readKittiPoses(simulatedDrive() / "gt/poses.txt");
   eval::OdometryEvalConfig cfg;
   cfg.lengths_m = {10, 20};

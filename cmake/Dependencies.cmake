@@ -10,6 +10,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres REQUIRED)
+# LibTorch (libtorch-dev) is used by one library only, src/unilips/fseg (the f_seg ensemble).
+find_package(Torch REQUIRED)
 
 # The narrow OpenCV packages ship no CMake config: find headers and libraries by hand.
 find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)

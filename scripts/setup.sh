@@ -11,7 +11,7 @@ PACKAGES=(
   libeigen3-dev libnanoflann-dev libtbb-dev libembree-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libceres-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libtorch-dev
 )
 
 missing=()

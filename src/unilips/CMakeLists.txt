@@ -1,5 +1,6 @@
-# Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping <- pipeline
-# <- apps.
+# Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping, image, fseg
+# <- pipeline <- apps. fseg is the only library that links LibTorch (and its headers never
+# include LibTorch's).
 add_subdirectory(core)
 add_subdirectory(eval)
 add_subdirectory(io)
@@ -8,3 +9,5 @@ add_subdirectory(odometry)
 add_subdirectory(dynamics)
 add_subdirectory(pipeline)
 add_subdirectory(mapping)
+add_subdirectory(image)
+add_subdirectory(fseg)

@@ -1,4 +1,4 @@
 unilips_module(core
-  SOURCES camera.cpp kdtree.cpp labels.cpp se3.cpp voxel_hash_map.cpp
+  SOURCES camera.cpp kdtree.cpp label_table.cpp labels.cpp se3.cpp voxel_hash_map.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS nanoflann::nanoflann)

@@ -2,7 +2,7 @@
 # SemanticKITTI, PLY, PNG); every writer is atomic, every reader throws io::InputError.
 unilips_module(io
   SOURCES atomic_file.cpp error.cpp image_png.cpp kitti_bin.cpp kitti_calib.cpp kitti_odometry.cpp
-          kitti_raw.cpp label_file.cpp oxts.cpp ply.cpp poses_file.cpp sequence.cpp text.cpp
+          kitti_raw.cpp label_file.cpp label_table_file.cpp oxts.cpp ply.cpp poses_file.cpp sequence.cpp text.cpp
           timestamps.cpp
   DEPS unilips::core opencv::core opencv::imgcodecs
-  PRIVATE_DEPS fmt::fmt spdlog::spdlog)
+  PRIVATE_DEPS fmt::fmt spdlog::spdlog yaml-cpp)

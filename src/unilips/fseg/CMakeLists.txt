@@ -1,0 +1,1 @@
+# f_seg ensemble (filled in by the fseg library)

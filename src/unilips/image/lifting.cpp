@@ -1,0 +1,108 @@
+#include "unilips/image/lifting.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace unilips::image {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Projection {
+  std::vector<int> point;  // index of each projected point
+  std::vector<cv::Point> pixel;
+  std::vector<float> depth;
+};
+
+Projection project(const std::vector<Eigen::Vector3f>& points, const CameraView& view,
+                   double min_depth_m) {
+  const core::Camera& cam = *view.camera;
+  const Eigen::Matrix<double, 3, 4> M =
+      cam.P * (cam.T_cam_lidar * view.T_exposure_scan).matrix();
+  Projection out;
+  out.point.reserve(points.size() / 4);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d h = M * points[i].cast<double>().homogeneous();
+    // P's last row is (0 0 1 t): h.z() is the depth along the optical axis up to P(2,3), which
+    // is 0 for rectified KITTI-style projections.
+    if (!(h.z() > min_depth_m)) continue;
+    const double u = h.x() / h.z(), v = h.y() / h.z();
+    if (!(u >= 0 && v >= 0 && u < cam.width && v < cam.height)) continue;
+    out.point.push_back(static_cast<int>(i));
+    out.pixel.emplace_back(static_cast<int>(u), static_cast<int>(v));
+    out.depth.push_back(static_cast<float>(h.z()));
+  }
+  return out;
+}
+
+// Distance of a pixel to the nearest image border, pixels.
+int borderDistance(const cv::Point& p, const core::Camera& cam) {
+  return std::min({p.x, p.y, cam.width - 1 - p.x, cam.height - 1 - p.y});
+}
+
+}  // namespace
+
+cv::Mat sparseDepth(const std::vector<cv::Point>& pixels, const std::vector<float>& depth_m,
+                    cv::Size size) {
+  cv::Mat D(size, CV_32FC1, cv::Scalar(kInf));
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    float& d = D.at<float>(pixels[k]);
+    d = std::min(d, depth_m[k]);
+  }
+  return D;
+}
+
+LiftResult lift(const std::vector<Eigen::Vector3f>& points, const std::vector<CameraView>& views,
+                const LiftingConfig& config) {
+  for (const auto& v : views) {
+    if (!v.camera) throw std::invalid_argument("lifting: a camera view without a camera");
+    if (v.labels.type() != CV_16UC1 || v.labels.cols != v.camera->width ||
+        v.labels.rows != v.camera->height)
+      throw std::invalid_argument("lifting: label map of " + v.camera->name +
+                                  " is not CV_16UC1 of the camera's size");
+  }
+  const std::size_t n = points.size();
+  LiftResult r;
+  r.labels.assign(n, 0);
+  r.view.assign(n, PointView::kOutside);
+  r.camera.assign(n, -1);
+  std::vector<int> best_border(n, -1);  // border distance of the view that gave the label
+  const int w = std::max(0, config.neighbourhood_half_width_px);
+  const int h = std::max(0, config.neighbourhood_half_height_px);
+  const cv::Mat kernel = cv::Mat::ones(2 * h + 1, 2 * w + 1, CV_8U);
+  for (std::size_t c = 0; c < views.size(); ++c) {
+    const CameraView& view = views[c];
+    const Projection p = project(points, view, config.min_depth_m);
+    cv::Mat D_min;  // min(D(N(u,v))): the depth image eroded (minimum filter) by the window
+    if (config.occlusion_mask) {
+      const cv::Mat D = sparseDepth(p.pixel, p.depth, view.labels.size());
+      cv::erode(D, D_min, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(kInf));
+    }
+    for (std::size_t k = 0; k < p.point.size(); ++k) {
+      const int i = p.point[k];
+      const cv::Point& px = p.pixel[k];
+      const bool visible =
+          !config.occlusion_mask ||
+          p.depth[k] <= D_min.at<float>(px) + static_cast<float>(config.visibility_margin_m);
+      if (!visible) {
+        if (r.view[i] == PointView::kOutside) r.view[i] = PointView::kOccluded;
+        continue;
+      }
+      r.view[i] = PointView::kVisible;
+      const int border = borderDistance(px, *view.camera);
+      if (border <= best_border[i]) continue;
+      best_border[i] = border;
+      r.labels[i] = view.labels.at<uint16_t>(px);
+      r.camera[i] = static_cast<int8_t>(c);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (r.view[i] != PointView::kOutside) ++r.inside;
+    if (r.view[i] == PointView::kOccluded) ++r.occluded;
+  }
+  return r;
+}
+
+}  // namespace unilips::image

@@ -1,7 +1,8 @@
 // f_map on a simulated closed urban loop: the ego drives around one block back to its start.
-// The IMU-aided f_pose closes this loop within a few cm, so a second test injects a controlled
-// yaw drift (0.05 deg per frame) into its poses; the mapping must find the loop and remove the
-// drift. Movers are excluded with the exact ground-truth labels (an oracle f_mos).
+// The IMU-aided f_pose closes this loop within a few cm, so one test injects a controlled yaw
+// drift (0.05 deg per frame) into its poses, another runs a degraded f_pose that drifts by
+// itself; the mapping must find the loop and remove the drift. Movers are excluded with the exact
+// ground-truth labels (an oracle f_mos).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -27,8 +28,11 @@ struct Drive {
   std::vector<std::vector<Eigen::Vector3f>> scans;  // deskewed by f_pose
   std::vector<std::vector<uint8_t>> moving;         // ground truth
   std::vector<Eigen::Isometry3d> odometry, truth;   // T_lidar0_lidar
-  std::vector<core::ImuSample> imu;                 // the drive's 100 Hz IMU
-  Eigen::Matrix3d R_lidar_imu = Eigen::Matrix3d::Identity();
+  // f_pose degraded (1.5 m voxels, 40 m range): drifts naturally; and its deskewed scans.
+  std::vector<Eigen::Isometry3d> odometry_degraded;
+  std::vector<std::vector<Eigen::Vector3f>> scans_degraded;
+  std::vector<core::ImuSample> imu;  // the drive's 100 Hz IMU
+  Eigen::Isometry3d T_lidar_imu = Eigen::Isometry3d::Identity();
   std::vector<double> frame_times;  // log clock
   double odometry_s = 0;
 };
@@ -52,7 +56,7 @@ const Drive& loopDrive() {
     Drive d;
     d.truth = io::readKittiPoses(dir / "gt/poses.txt");
     d.imu = seq->imu();
-    d.R_lidar_imu = seq->T_lidar_imu().rotation();
+    d.T_lidar_imu = seq->T_lidar_imu();
     for (std::size_t i = 0; i < seq->numFrames(); ++i) d.frame_times.push_back(seq->frameTime(i));
     odometry::Odometry odo;
     odo.setImu(seq->imu(), seq->T_lidar_imu());  // without the gyro f_pose loses the 12 m/s turns
@@ -73,6 +77,22 @@ const Drive& loopDrive() {
     d.odometry_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const Eigen::Isometry3d T0inv = d.odometry.front().inverse();
     for (auto& p : d.odometry) p = T0inv * p;
+    odometry::OdometryConfig degraded;
+    degraded.voxel_m = 1.5;
+    degraded.max_range_m = 40;
+    odometry::Odometry coarse(degraded);
+    coarse.setImu(seq->imu(), seq->T_lidar_imu());
+    for (std::size_t i = 0; i < seq->numFrames(); ++i) {
+      const core::PointCloud cloud = seq->scan(i);
+      const auto sweep = seq->sweepTimes(i).value();
+      odometry::FrameInput in{&cloud, sweep.first, sweep.second - sweep.first,
+                              seq->frameTime(i) - sweep.first};
+      auto r = coarse.registerFrame(in);
+      d.odometry_degraded.push_back(r.T_world_lidar);
+      d.scans_degraded.push_back(std::move(r.deskewed));
+    }
+    const Eigen::Isometry3d T0inv_degraded = d.odometry_degraded.front().inverse();
+    for (auto& p : d.odometry_degraded) p = T0inv_degraded * p;
     fs::remove_all(dir);
     return d;
   }();
@@ -189,22 +209,51 @@ TEST(MappingSim, StaticMapOfTheKeyframes) {
   for (const auto& o : map.observed_by) ASSERT_FALSE(o.empty());
 }
 
-// The inertial prior alone (no loop closure): gyro rotation edges between keyframes take out a
-// heading drift of the odometry.
-TEST(MappingSim, GyroEdgesRemoveYawDriftWithoutLoops) {
+// The inertial prior alone (no loop closure): f_pose loses 1.5 deg of heading at one frame (as
+// in a badly registered turn); the IMU preintegration residuals, their biases estimated on the
+// rest of the drive, take part of the jump out. Measured: end point 1.40 -> 0.96 m, ATE 0.45 ->
+// 0.30 m. Only part: the odometry edges spanning up to 8 keyframes (MappingConfig::
+// odometry_span_keyframes) that straddle the jump all assert it.
+TEST(MappingSim, ImuPriorRemovesAHeadingJumpWithoutLoops) {
   const Drive& d = loopDrive();
-  const auto drifted = withYawDrift(d.odometry, 0.05 * M_PI / 180);
+  std::vector<Eigen::Isometry3d> jumped = d.odometry;
+  const Eigen::Isometry3d jump = core::fromRollPitchYaw(0, 0, 1.5 * M_PI / 180, {0, 0, 0});
+  jumped[60] = jumped[60] * jump;
+  for (std::size_t i = 61; i < jumped.size(); ++i)
+    jumped[i] = jumped[i - 1] * (d.odometry[i - 1].inverse() * d.odometry[i]);
   mapping::MappingConfig cfg;
-  cfg.scan_to_map = false;
   cfg.loop.loop_radius_m = 0;  // no loop candidates
-  mapping::InertialPrior inertial{&d.imu, d.R_lidar_imu, &d.frame_times};
-  const auto r = mapping::refine(d.scans, d.moving, drifted, cfg, inertial);
-  const auto plain = mapping::refine(d.scans, d.moving, drifted, cfg);
-  std::printf("gyro edges: %d; end point drifted %.3f m, graph without IMU %.3f m, with %.3f m\n",
-              r.inertial_edges, endPointError(drifted, d.truth),
-              endPointError(plain.T_world_scan, d.truth), endPointError(r.T_world_scan, d.truth));
+  mapping::InertialPrior inertial{&d.imu, d.T_lidar_imu, &d.frame_times};
+  const auto r = mapping::refine(d.scans, d.moving, jumped, cfg, inertial);
+  const auto plain = mapping::refine(d.scans, d.moving, jumped, cfg);
+  std::printf(
+      "IMU residuals: %d; end point with the jump %.3f m, graph without IMU %.3f m, with "
+      "%.3f m; ATE %.3f -> %.3f m\n",
+      r.inertial_edges, endPointError(jumped, d.truth), endPointError(plain.T_world_scan, d.truth),
+      endPointError(r.T_world_scan, d.truth), ate(jumped, d.truth), ate(r.T_world_scan, d.truth));
   EXPECT_TRUE(r.loops.empty());
   EXPECT_GT(r.inertial_edges, 40);
-  EXPECT_LT(endPointError(r.T_world_scan, d.truth), 0.4 * endPointError(drifted, d.truth));
-  EXPECT_LT(ate(r.T_world_scan, d.truth), 0.5 * ate(drifted, d.truth));
+  EXPECT_LT(endPointError(r.T_world_scan, d.truth), 0.8 * endPointError(jumped, d.truth));
+  EXPECT_LT(ate(r.T_world_scan, d.truth), 0.8 * ate(jumped, d.truth));
+  EXPECT_NEAR(endPointError(plain.T_world_scan, d.truth), endPointError(jumped, d.truth), 0.05);
+}
+
+// Natural drift: f_pose in a degraded configuration (coarse voxels, short range) drifts on its
+// own around the loop; the loop closure and the graph must take most of it out.
+TEST(MappingSim, LoopClosureReducesNaturalDriftOfDegradedOdometry) {
+  const Drive& d = loopDrive();
+  const auto r = mapping::refine(d.scans_degraded, d.moving, d.odometry_degraded);
+  report("f_map on degraded f_pose", d.odometry_degraded, r, d);
+  ASSERT_FALSE(r.loops.empty());
+  for (const auto& l : r.loops) {  // the degraded keyframes register a little less exactly
+    const Eigen::Isometry3d truth = d.truth[l.candidate_frame].inverse() * d.truth[l.query_frame];
+    const Eigen::Isometry3d err = truth.inverse() * l.T_candidate_query;
+    EXPECT_LT(err.translation().norm(), 0.15);
+    EXPECT_LT(Eigen::AngleAxisd(err.rotation()).angle(), 1.0 * M_PI / 180);
+  }
+  // Measured: end point 2.2 -> 0.04 m, ATE 0.92 -> 0.49 m.
+  EXPECT_GT(endPointError(d.odometry_degraded, d.truth), 1.0);  // the drift is real
+  EXPECT_LT(endPointError(r.T_world_scan, d.truth),
+            0.1 * endPointError(d.odometry_degraded, d.truth));
+  EXPECT_LT(ate(r.T_world_scan, d.truth), 0.7 * ate(d.odometry_degraded, d.truth));
 }

@@ -1,10 +1,10 @@
 #include "unilips/mapping/mapping.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
 #include "unilips/core/se3.hpp"
-#include "unilips/odometry/deskew.hpp"
 
 namespace unilips::mapping {
 namespace {
@@ -30,37 +30,67 @@ void refineKeyframes(std::vector<Keyframe>& kfs, const MappingConfig& config) {
   }
 }
 
+// The inertial part of the graph: preintegration between consecutive keyframes and the initial
+// velocities (finite differences of the IMU positions), biases (zero) and gravity direction.
+void addInertial(const std::vector<Keyframe>& kfs, const InertialPrior& prior, PoseGraph& g) {
+  const std::vector<core::ImuSample>& imu = *prior.imu;
+  const int n = static_cast<int>(kfs.size());
+  if (imu.empty() || static_cast<std::size_t>(kfs.back().frame) >= prior.frame_times->size())
+    return;
+  InertialStates& in = g.inertial;
+  in.T_lidar_imu = prior.T_lidar_imu;
+  in.noise = prior.noise;
+  in.floor = prior.floor;
+  in.estimate_gravity = prior.estimate_gravity;
+  in.bias_prior_gyro_rad_s = prior.bias_prior_gyro_rad_s;
+  in.bias_prior_accel_m_s2 = prior.bias_prior_accel_m_s2;
+  std::vector<double> t(n);
+  std::vector<Eigen::Vector3d> p(n);
+  for (int k = 0; k < n; ++k) {
+    t[k] = (*prior.frame_times)[kfs[k].frame];
+    p[k] = kfs[k].T_world * prior.T_lidar_imu.translation();
+  }
+  for (int k = 1; k < n; ++k) {
+    InertialEdge e{k - 1, k, {}};
+    if (preintegrate(imu, t[k - 1], t[k], ImuBias{}, prior.noise, e.pre)) in.edges.push_back(e);
+  }
+  if (in.edges.empty()) return;
+  in.biases.assign(n, ImuBias{});
+  in.velocities.assign(n, Eigen::Vector3d::Zero());
+  for (int k = 0; k < n; ++k) {
+    const int a = std::max(k - 1, 0), b = std::min(k + 1, n - 1);
+    if (t[b] > t[a]) in.velocities[k] = (p[b] - p[a]) / (t[b] - t[a]);
+  }
+  // Gravity: minus the mean specific force over the first window, in the world.
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (const auto& s : imu)
+    if (s.t >= t[0] && s.t <= t[0] + prior.gravity_init_window_s) f += s.accel_m_s2, ++count;
+  if (count == 0) {
+    for (const auto& s : imu) f += s.accel_m_s2;
+    count = static_cast<int>(imu.size());
+  }
+  const Eigen::Matrix3d R_world_imu = kfs[0].T_world.rotation() * prior.T_lidar_imu.rotation();
+  const Eigen::Vector3d f_world = R_world_imu * (f / count);
+  if (f_world.norm() > 1e-6) in.gravity_dir = -f_world.normalized();
+}
+
 PoseGraph buildGraph(const std::vector<Keyframe>& kfs, const std::vector<LoopEdge>& loops,
-                     const MappingConfig& config, const InertialPrior& inertial,
-                     int* inertial_edges) {
+                     const MappingConfig& config, const InertialPrior& inertial) {
   PoseGraph g;
   for (const auto& kf : kfs) g.nodes.push_back(kf.T_world);
   const Matrix6d odo_info =
       isotropicInformation(config.odometry_sigma_m, config.odometry_sigma_rad);
   const Matrix6d loop_info = isotropicInformation(config.loop_sigma_m, config.loop_sigma_rad);
-  for (int k = 1; k < static_cast<int>(kfs.size()); ++k)
-    g.edges.push_back({k - 1, k, kfs[k - 1].T_world.inverse() * kfs[k].T_world, odo_info, false});
+  if (inertial.imu && inertial.frame_times) addInertial(kfs, inertial, g);
+  const int n = static_cast<int>(kfs.size());
+  const int max_span = g.inertial.edges.empty() ? 1 : std::max(1, config.odometry_span_keyframes);
+  for (int span = 1; span <= max_span; ++span)
+    for (int k = span; k < n; ++k)
+      g.edges.push_back(
+          {k - span, k, kfs[k - span].T_world.inverse() * kfs[k].T_world, odo_info, false});
   for (const auto& l : loops)
     g.edges.push_back({l.candidate, l.query, l.T_candidate_query, loop_info, true});
-  if (inertial.imu && inertial.frame_times) {
-    for (int k = 1; k < static_cast<int>(kfs.size()); ++k) {
-      if (static_cast<std::size_t>(kfs[k].frame) >= inertial.frame_times->size()) break;
-      const double ta = (*inertial.frame_times)[kfs[k - 1].frame];
-      const double tb = (*inertial.frame_times)[kfs[k].frame];
-      Eigen::Matrix3d R;
-      if (tb <= ta || !odometry::gyroRotation(*inertial.imu, ta, tb - ta, inertial.R_lidar_imu, R))
-        continue;
-      // Rotation measured; translation left to the other edges (a negligible weight).
-      Eigen::Isometry3d T = kfs[k - 1].T_world.inverse() * kfs[k].T_world;
-      T.linear() = R;
-      const double sigma = inertial.sigma_rad + inertial.sigma_rad_per_s * (tb - ta);
-      Matrix6d info = Matrix6d::Zero();
-      info.diagonal() << 1e-8, 1e-8, 1e-8, 1 / (sigma * sigma), 1 / (sigma * sigma),
-          1 / (sigma * sigma);
-      g.edges.push_back({k - 1, k, T, info, false});
-      if (inertial_edges) ++*inertial_edges;
-    }
-  }
   return g;
 }
 
@@ -113,8 +143,10 @@ MappingResult refine(const std::vector<std::vector<Eigen::Vector3f>>& scans,
   result.timings.loops_s = since(t0);
 
   t0 = Clock::now();
-  PoseGraph graph = buildGraph(kfs, result.loops, config, inertial, &result.inertial_edges);
+  PoseGraph graph = buildGraph(kfs, result.loops, config, inertial);
+  result.inertial_edges = static_cast<int>(graph.inertial.edges.size());
   result.graph = optimize(graph, config.graph);
+  result.inertial = graph.inertial;
   result.timings.graph_s = since(t0);
 
   // Corrections C_k = T'_k inv(T_k) of the keyframes, interpolated for the scans between them.

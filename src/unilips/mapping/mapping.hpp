@@ -4,8 +4,9 @@
 // verified between keyframes, and a pose graph (odometry + loop edges) is optimised with Ceres.
 // The scans between keyframes follow by interpolating the keyframe corrections.
 //
-// The IMU enters as gyro rotation edges between consecutive keyframes (InertialPrior) besides
-// f_pose's rotation prior; the accelerometer is not used. Not done: no re-deskewing
+// The IMU enters (besides f_pose's gyro rotation prior) as preintegrated gyro + accelerometer
+// residuals between consecutive keyframes, with per-keyframe velocities and biases and the
+// gravity direction estimated in the same graph (InertialPrior). Not done: no re-deskewing
 // with the refined poses; loops are detected once, on the refined-but-unoptimised estimate.
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -31,6 +32,14 @@ struct MappingConfig {
   // Edge uncertainties (standard deviations per axis): consecutive keyframes, and loops.
   double odometry_sigma_m = 0.05;
   double odometry_sigma_rad = 0.005;
+  // With IMU residuals in the graph: f_pose registers scans to a local map, so its error between
+  // keyframes a few apart is no larger than between neighbours (it does not accumulate like
+  // independent increments), and an odometry edge with the same uncertainty joins every pair of
+  // keyframes up to this many apart. Without it the IMU residuals (whose errors do accumulate:
+  // velocity, bias, gravity) outweigh f_pose's shape and the refined ATE got worse than f_pose's
+  // (tests/mapping/test_mapping_imu.cpp). Drift still accumulates over longer spans. Without
+  // the IMU the graph keeps neighbour edges only (so a loop redistributes any drift). 1 = off.
+  int odometry_span_keyframes = 8;
   double loop_sigma_m = 0.05;
   double loop_sigma_rad = 0.002;
   RegistrationConfig registration;  // keyframe points, ICP schedule, fitness
@@ -50,20 +59,33 @@ struct MappingResult {
   std::vector<Eigen::Isometry3d> T_world_scan;  // refined pose T' per scan
   std::vector<int> keyframes;                   // scan index of each keyframe
   std::vector<LoopEdge> loops;                  // verified loop edges (keyframe indices)
-  int inertial_edges = 0;                       // gyro rotation edges in the graph
+  int inertial_edges = 0;                       // IMU preintegration residuals in the graph
+  InertialStates inertial;                      // estimated velocities, biases, gravity
   PoseGraphSummary graph;
   MappingTimings timings;
 };
 
-// The inertial prior of the pose graph: the gyro's rotation between consecutive keyframes, an
-// edge weighted on rotation only (the accelerometer is not used). Inactive without samples or
-// where they do not cover the interval.
+// The inertial prior of the pose graph: IMU preintegration residuals between consecutive
+// keyframes (Forster et al. T-RO 2017; imu_preintegration.hpp, inertial_factor.hpp) with a
+// velocity and a gyro/accelerometer bias per keyframe (bias random walk between them) and the
+// gravity direction of the world (the first LiDAR frame, not necessarily level). Gravity starts
+// from the mean accelerometer reading over the first gravity_init_window_s seconds, rotated into
+// the world by the first keyframe's pose and T_lidar_imu, and is then refined as a 2-DoF unit
+// vector (magnitude core::kGravity_m_s2) unless estimate_gravity is off; velocities start from
+// finite differences of the odometry, biases from zero. Inactive without samples; an interval
+// the samples do not cover gets no residual. Accelerometer samples are specific force (gravity
+// included), as both the simulator and the KITTI OXTS ax/ay/az provide them.
 struct InertialPrior {
   const std::vector<core::ImuSample>* imu = nullptr;  // IMU frame, log clock
-  Eigen::Matrix3d R_lidar_imu = Eigen::Matrix3d::Identity();
+  // IMU -> LiDAR: rotation and lever arm (the IMU origin in the LiDAR frame, m).
+  Eigen::Isometry3d T_lidar_imu = Eigen::Isometry3d::Identity();
   const std::vector<double>* frame_times = nullptr;  // log clock, one per scan
-  double sigma_rad = 0.002;                          // rotation uncertainty of an edge, rad ...
-  double sigma_rad_per_s = 0.001;  // ... growing with the interval (gyro bias), rad/s
+  ImuNoiseModel noise;  // defaults: the simulator's IMU (src/unilips/sim/imu.hpp)
+  InertialFloor floor;  // model error added to every preintegration
+  bool estimate_gravity = true;
+  double gravity_init_window_s = 0.5;    // accelerometer mean for the initial gravity, s
+  double bias_prior_gyro_rad_s = 0.005;  // prior on the first bias (around zero), 1 sigma
+  double bias_prior_accel_m_s2 = 0.2;
 };
 
 // scans: deskewed points in the sensor frame at the frame time; moving: f_mos flags, same sizes

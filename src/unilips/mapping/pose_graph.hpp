@@ -3,8 +3,19 @@
 // ceres::EigenQuaternionManifold + translation), each edge a measured relative pose
 // T_from_to = inv(T_world_from) * T_world_to weighted by a 6x6 information matrix ordered
 // [translation (m); rotation (rad)], the same order as core::logSE3. The first node is fixed.
+//
+// Optionally LiDAR-inertial (PoseGraph::inertial, used when it has edges): every node also has
+// a velocity and an IMU bias, the world a gravity direction, and IMU preintegration residuals
+// (inertial_factor.hpp) tie consecutive nodes, bias random-walk residuals their biases, and a
+// prior the first bias of each run of inertial edges. The velocities, biases and gravity are
+// first fitted with the poses held constant (the inertial initialisation), then everything is
+// solved together.
 #include <Eigen/Geometry>
 #include <vector>
+
+#include "unilips/core/imu.hpp"
+#include "unilips/mapping/imu_preintegration.hpp"
+#include "unilips/mapping/inertial_factor.hpp"
 
 namespace unilips::mapping {
 
@@ -19,9 +30,31 @@ struct PoseGraphEdge {
   bool robust = false;  // loop edges: wrapped in a Cauchy loss (PoseGraphConfig::loop_loss_scale)
 };
 
+struct InertialEdge {
+  int from = 0;
+  int to = 0;
+  PreintegratedImu pre;  // IMU samples between the two nodes' times
+};
+
+struct InertialStates {
+  Eigen::Isometry3d T_lidar_imu = Eigen::Isometry3d::Identity();  // nodes are LiDAR poses
+  std::vector<Eigen::Vector3d> velocities;  // per node: IMU velocity in the world, m/s
+  std::vector<ImuBias> biases;              // per node
+  Eigen::Vector3d gravity_dir = -Eigen::Vector3d::UnitZ();  // unit vector in the world
+  double gravity_m_s2 = core::kGravity_m_s2;                // its magnitude, held fixed
+  bool estimate_gravity = true;          // refine the direction (2 DoF); false: held as given
+  ImuNoiseModel noise;                   // its bias walks weight the bias random-walk residuals
+  InertialFloor floor;                   // added to each preintegration covariance
+  double bias_prior_gyro_rad_s = 0.005;  // prior of the first bias around `bias_prior`, 1 sigma
+  double bias_prior_accel_m_s2 = 0.2;
+  ImuBias bias_prior;
+  std::vector<InertialEdge> edges;  // empty: a plain pose graph
+};
+
 struct PoseGraph {
   std::vector<Eigen::Isometry3d> nodes;  // T_world_node
   std::vector<PoseGraphEdge> edges;
+  InertialStates inertial;
 };
 
 struct PoseGraphConfig {
@@ -33,6 +66,8 @@ struct PoseGraphConfig {
   // a Cauchy loss would ignore: solve first without the losses, then again with them (so that
   // loops inconsistent with the rest lose their weight).
   bool robust_warm_start = true;
+  // With inertial edges: fit velocities, biases and gravity to the initial poses first.
+  bool inertial_initialisation = true;
   int num_threads = 1;
 };
 
@@ -43,8 +78,9 @@ struct PoseGraphSummary {
   bool converged = false;  // Ceres reported a usable solution
 };
 
-// Optimises graph.nodes in place (node 0 held constant). Edges naming a missing node throw
-// std::invalid_argument. A graph with no edges or fewer than two nodes is left unchanged.
+// Optimises graph.nodes (and the inertial states) in place (node 0 held constant). Edges naming
+// a missing node, or inertial states not sized like the nodes, throw std::invalid_argument. A graph
+// with no edges or fewer than two nodes is left unchanged.
 PoseGraphSummary optimize(PoseGraph& graph, const PoseGraphConfig& config = {});
 
 // Norm of the edge's whitened residual at the current nodes (sqrt of its chi^2).

@@ -57,7 +57,7 @@ MappingStageResult runMapping(const io::Sequence& seq,
   mapping::InertialPrior inertial;
   if (config.use_imu && !seq.imu().empty()) {
     inertial.imu = &seq.imu();
-    inertial.R_lidar_imu = seq.T_lidar_imu().rotation();
+    inertial.T_lidar_imu = seq.T_lidar_imu();
     inertial.frame_times = &frame_times;
   }
   r.refined = mapping::refine(scans, moving, poses, config.mapping, inertial);

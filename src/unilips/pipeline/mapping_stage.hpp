@@ -14,7 +14,7 @@ namespace unilips::pipeline {
 
 struct MappingStageConfig {
   mapping::MappingConfig mapping;
-  bool use_imu = true;       // gyro rotation edges in the pose graph when the log has an IMU
+  bool use_imu = true;  // IMU preintegration residuals in the pose graph when the log has an IMU
   double map_voxel_m = 0.1;  // static map resolution, finer than the 0.2 m propagation radius
   bool free_space_cleaning = true;  // remove map points that scans of the whole log saw through
   mapping::FreeSpaceConfig free_space;

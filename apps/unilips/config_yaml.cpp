@@ -8,20 +8,78 @@
 #include "unilips/io/error.hpp"
 
 namespace unilips::app {
+namespace {
 
-void loadSimConfig(const std::filesystem::path& file, sim::SimConfig& c) {
+using Setter = std::function<void(const YAML::Node&)>;
+
+YAML::Node loadYaml(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw io::InputError(file, "no such file");
-  YAML::Node root;
   try {
-    root = YAML::LoadFile(file.string());
+    return YAML::LoadFile(file.string());
   } catch (const YAML::Exception& e) {
     throw io::InputError(file, std::string("malformed YAML: ") + e.what());
   }
-  const YAML::Node node = root["simulate"];
+}
+
+// Applies the keys of section `name` (absent: nothing); unknown keys and bad values throw.
+void applySection(const std::filesystem::path& file, const YAML::Node& root,
+                  const std::string& name, const std::map<std::string, Setter>& keys) {
+  const YAML::Node node = root[name];
   if (!node) return;
-  if (!node.IsMap()) throw io::InputError(file, "'simulate' must be a map");
-  std::string scene;
-  using Setter = std::function<void(const YAML::Node&)>;
+  if (!node.IsMap()) throw io::InputError(file, "'" + name + "' must be a map");
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    const auto it = keys.find(key);
+    if (it == keys.end()) throw io::InputError(file, "unknown key " + name + "." + key);
+    try {
+      it->second(kv.second);
+    } catch (const YAML::Exception& e) {
+      throw io::InputError(file, name + "." + key + ": wrong type (" + e.what() + ")");
+    } catch (const std::invalid_argument& e) {
+      throw io::InputError(file, name + "." + key + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
+void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
+  const YAML::Node root = loadYaml(file);
+  const std::filesystem::path base = std::filesystem::absolute(file).parent_path();
+  const auto path = [&](const YAML::Node& n) {
+    const std::filesystem::path p = n.as<std::string>();
+    return p.empty() || p.is_absolute() ? p : base / p;
+  };
+  auto& l = c.image.labels;
+  applySection(file, root, "labels2d",
+               {{"source", [&](const YAML::Node& n) { l.source = n.as<std::string>(); }},
+                {"folder", [&](const YAML::Node& n) { l.folder = path(n); }},
+                {"table", [&](const YAML::Node& n) { l.table = path(n); }}});
+  auto& li = c.image.lifting;
+  applySection(
+      file, root, "lifting",
+      {{"occlusion_mask", [&](const YAML::Node& n) { li.occlusion_mask = n.as<bool>(); }},
+       {"visibility_rule",
+        [&](const YAML::Node& n) {
+          const auto v = n.as<std::string>();
+          if (v != "paper" && v != "surrounded")
+            throw std::invalid_argument("'" + v + "' is not paper or surrounded");
+          li.rule = v == "paper" ? image::VisibilityRule::kPaper : image::VisibilityRule::kSurrounded;
+        }},
+       {"visibility_margin_m", [&](const YAML::Node& n) { li.visibility_margin_m = n.as<double>(); }},
+       {"neighbourhood_half_width_px",
+        [&](const YAML::Node& n) { li.neighbourhood_half_width_px = n.as<int>(); }},
+       {"neighbourhood_half_height_px",
+        [&](const YAML::Node& n) { li.neighbourhood_half_height_px = n.as<int>(); }},
+       {"min_depth_m", [&](const YAML::Node& n) { li.min_depth_m = n.as<double>(); }},
+       {"compensate_ego_motion",
+        [&](const YAML::Node& n) { c.image.compensate_ego_motion = n.as<bool>(); }}});
+  if (li.neighbourhood_half_width_px < 0 || li.neighbourhood_half_height_px < 0)
+    throw io::InputError(file, "lifting.neighbourhood_half_*_px must be >= 0");
+}
+
+void loadSimConfig(const std::filesystem::path& file, sim::SimConfig& c) {
+  const YAML::Node root = loadYaml(file);
   const std::map<std::string, Setter> keys = {
       {"scene", [&](const YAML::Node& n) { c.world.scene = sim::parseScene(n.as<std::string>()); }},
       {"frames", [&](const YAML::Node& n) { c.frames = n.as<int>(); }},
@@ -54,18 +112,7 @@ void loadSimConfig(const std::filesystem::path& file, sim::SimConfig& c) {
          }
        }},
   };
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    const auto it = keys.find(key);
-    if (it == keys.end()) throw io::InputError(file, "unknown key simulate." + key);
-    try {
-      it->second(kv.second);
-    } catch (const YAML::Exception& e) {
-      throw io::InputError(file, "simulate." + key + ": wrong type (" + e.what() + ")");
-    } catch (const std::invalid_argument& e) {
-      throw io::InputError(file, "simulate." + key + ": " + e.what());
-    }
-  }
+  applySection(file, root, "simulate", keys);
   if (c.frames <= 0) throw io::InputError(file, "simulate.frames must be positive");
 }
 

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   sim::SimConfig sim_config;
+  pipeline::RunConfig run_config;
   // --config is applied before parsing, so options on the command line override the file.
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
     if (file.empty()) continue;
     try {
       app::loadSimConfig(file, sim_config);
+      app::loadRunConfig(file, run_config);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "unilips: error: %s\n", e.what());
       return 1;
@@ -75,10 +77,13 @@ int main(int argc, char** argv) {
   info->add_option("dir", info_dir, "KITTI raw drive, KITTI odometry sequence or simulator output")
       ->required();
 
-  std::string run_input, run_out;
-  pipeline::RunConfig run_config;
+  std::string run_input, run_out, run_config_file;
   auto* run = app.add_subcommand(
-      "run", "Run the pipeline stages on a log (so far: odometry, initial moving-object flags)");
+      "run",
+      "Run the pipeline stages on a log (so far: odometry, initial moving-object flags, "
+      "mapping, 2D-label lifting)");
+  run->add_option("--config", run_config_file,
+                  "YAML config (see config/default.yaml); options given here win");
   run->add_option("--input", run_input,
                   "KITTI raw drive, KITTI odometry sequence or simulator output")
       ->required();
@@ -98,6 +103,19 @@ int main(int argc, char** argv) {
 
       ->check(CLI::Range(0, 50))
       ->capture_default_str();
+  run->add_option("--labels2d", run_config.image.labels.source,
+                  "2D label maps: auto | folder | simulator | none")
+      ->check(CLI::IsMember({"auto", "folder", "simulator", "none"}))
+      ->capture_default_str();
+  run->add_option("--labels2d-folder", run_config.image.labels.folder,
+                  "Folder of label maps <camera>/<frame>.png (implies --labels2d folder)")
+      ->each([&](const std::string&) { run_config.image.labels.source = "folder"; });
+  run->add_option("--label-table", run_config.image.labels.table,
+                  "YAML table from the maps' label space to SemanticKITTI "
+                  "(config/label_tables/*.yaml; default: the maps hold SemanticKITTI ids)");
+  run->add_flag(
+      "--no-occlusion-mask", [&](int64_t) { run_config.image.lifting.occlusion_mask = false; },
+      "Lift labels onto every projected point, hidden ones included");
   run->add_flag("--overwrite", run_config.overwrite,
                 "Replace OUT if it is an earlier run's output");
 

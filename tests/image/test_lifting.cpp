@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "unilips/image/lifting.hpp"
@@ -53,7 +54,10 @@ cv::Point pixelOf(const Eigen::Vector3f& p, const core::Camera& c) {
 TEST(Lifting, HiddenWallPointsAreDroppedAndVisibleOnesLabelled) {
   const core::Camera cam = testCamera();
   const Scene s = wallAndBox();
-  LiftingConfig config;  // 5 x 5 window, 0.5 m margin
+  LiftingConfig config;  // the paper's rule (Eq. 1): 5 x 5 window, 0.5 m margin
+  config.rule = VisibilityRule::kPaper;
+  config.neighbourhood_half_width_px = config.neighbourhood_half_height_px = 2;
+  config.visibility_margin_per_m = 0;
   const LiftResult r = lift(s.points, {{&cam, s.labels, Eigen::Isometry3d::Identity()}}, config);
   const cv::Rect inner(273, 193, 95, 95);     // silhouette shrunk by more than the window
   const cv::Rect outer(267, 187, 107, 107);   // grown by more than the window
@@ -93,8 +97,30 @@ TEST(Lifting, HiddenWallPointsAreDroppedAndVisibleOnesLabelled) {
   }
 }
 
-// Independent brute-force reference of Eq. 1 over random points in a small image.
-TEST(Lifting, MatchesBruteForceVisibilityRule) {
+// Independent brute-force reference of both rules over random points in a small image.
+bool bruteForceHidden(const std::vector<Eigen::Vector3f>& pts, std::size_t i,
+                      const core::Camera& cam, const LiftingConfig& c) {
+  const int w = c.neighbourhood_half_width_px, h = c.neighbourhood_half_height_px;
+  const float limit = pts[i].z() - static_cast<float>(c.visibility_margin_m +
+                                                      c.visibility_margin_per_m * pts[i].z());
+  const cv::Point pi = pixelOf(pts[i], cam);
+  bool same = false, up = false, down = false, left = false, right = false, any = false;
+  for (const auto& q : pts) {
+    if (q.z() < c.min_depth_m || !(q.z() < limit)) continue;
+    const cv::Point pq = pixelOf(q, cam);
+    if (!cv::Rect(0, 0, cam.width, cam.height).contains(pq)) continue;
+    const int du = pq.x - pi.x, dv = pq.y - pi.y;
+    if (std::abs(du) > w || std::abs(dv) > h) continue;
+    any = true;
+    same = same || (du == 0 && dv == 0);
+    if (std::abs(du) <= 1) up = up || dv < 0, down = down || dv > 0;
+    if (std::abs(dv) <= 1) left = left || du < 0, right = right || du > 0;
+  }
+  if (c.rule == VisibilityRule::kPaper) return any;
+  return same || (up && down) || (left && right);
+}
+
+TEST(Lifting, MatchesBruteForceVisibilityRules) {
   const core::Camera cam = testCamera(64, 48, 40);
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> ux(-0.75f, 0.75f), uy(-0.55f, 0.55f), ud(2.f, 30.f);
@@ -106,35 +132,80 @@ TEST(Lifting, MatchesBruteForceVisibilityRule) {
   pts.emplace_back(0.f, 0.f, -5.f);  // behind the camera
   pts.emplace_back(0.f, 0.f, 0.2f);  // nearer than min_depth_m
   cv::Mat labels(48, 64, CV_16UC1, cv::Scalar(40));
-  for (int w : {0, 1, 3})
-    for (int h : {0, 2}) {
-      LiftingConfig config;
-      config.neighbourhood_half_width_px = w;
-      config.neighbourhood_half_height_px = h;
-      const LiftResult r = lift(pts, {{&cam, labels, Eigen::Isometry3d::Identity()}}, config);
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        if (pts[i].z() < config.min_depth_m) {
-          EXPECT_EQ(r.view[i], PointView::kOutside);
-          continue;
+  int checked = 0, occluded = 0;
+  for (auto rule : {VisibilityRule::kPaper, VisibilityRule::kSurrounded})
+    for (double per_m : {0.0, 0.05})
+      for (int w : {0, 1, 3})
+        for (int h : {0, 2, 4}) {
+          LiftingConfig config;
+          config.rule = rule;
+          config.visibility_margin_per_m = per_m;
+          config.neighbourhood_half_width_px = w;
+          config.neighbourhood_half_height_px = h;
+          const LiftResult r = lift(pts, {{&cam, labels, Eigen::Isometry3d::Identity()}}, config);
+          for (std::size_t i = 0; i < pts.size(); ++i) {
+            if (pts[i].z() < config.min_depth_m ||
+                !cv::Rect(0, 0, 64, 48).contains(pixelOf(pts[i], cam))) {
+              EXPECT_EQ(r.view[i], PointView::kOutside);
+              continue;
+            }
+            const bool hidden = bruteForceHidden(pts, i, cam, config);
+            ++checked;
+            occluded += hidden;
+            ASSERT_EQ(r.view[i], hidden ? PointView::kOccluded : PointView::kVisible)
+                << "point " << i << " rule " << int(rule) << " w " << w << " h " << h;
+          }
         }
-        const cv::Point pi = pixelOf(pts[i], cam);
-        if (!cv::Rect(0, 0, 64, 48).contains(pi)) {
-          EXPECT_EQ(r.view[i], PointView::kOutside);
-          continue;
-        }
-        float nearest = std::numeric_limits<float>::infinity();
-        for (const auto& q : pts) {
-          if (q.z() < config.min_depth_m) continue;
-          const cv::Point pq = pixelOf(q, cam);
-          if (!cv::Rect(0, 0, 64, 48).contains(pq)) continue;
-          if (std::abs(pq.x - pi.x) <= w && std::abs(pq.y - pi.y) <= h)
-            nearest = std::min(nearest, q.z());
-        }
-        const bool visible = pts[i].z() <= nearest + 0.5f;
-        EXPECT_EQ(r.view[i], visible ? PointView::kVisible : PointView::kOccluded)
-            << "point " << i << " w " << w << " h " << h;
-      }
+  EXPECT_GT(occluded, checked / 20);  // the random scene has plenty of hidden points ...
+  EXPECT_GT(checked - occluded, checked / 20);  // ... and of visible ones
+}
+
+// A flat road seen from 1.7 m with LiDAR-like rows 0.3 deg apart (~4 px in the image): each
+// point's row below is more than 0.5 m nearer from ~13 m on. The paper's rule with a window reaching the next row
+// drops such points although nothing covers them; the surrounded rule keeps them all, and still
+// drops the road behind a pole.
+TEST(Lifting, SurroundedRuleKeepsGrazingSurfacesAndDropsCoveredPoints) {
+  const core::Camera cam = testCamera(1242, 375, 721);
+  std::vector<Eigen::Vector3f> pts;
+  for (double elev = -2.0; elev > -24.0; elev -= 0.3) {  // deg below the optical axis
+    const double z = 1.7 / std::tan(-elev * M_PI / 180.0);
+    if (z > 80) continue;
+    for (double az = -30; az <= 30; az += 0.17) {
+      const double x = z * std::tan(az * M_PI / 180.0);
+      pts.emplace_back(static_cast<float>(x), 1.7f, static_cast<float>(z));
     }
+  }
+  const std::size_t road = pts.size();
+  // A 0.3 m wide pole 8 m ahead, sampled densely from 0 to 1.5 m above the road.
+  for (float y = 1.7f; y > 0.2f; y -= 0.02f)
+    for (float x = -0.15f; x <= 0.15f; x += 0.02f) pts.emplace_back(x, y, 8.f);
+  cv::Mat labels(375, 1242, CV_16UC1, cv::Scalar(40));
+  LiftingConfig paper;
+  paper.rule = VisibilityRule::kPaper;
+  paper.visibility_margin_per_m = 0;
+  paper.neighbourhood_half_width_px = 1;
+  paper.neighbourhood_half_height_px = 4;
+  LiftingConfig ours;  // defaults: surrounded, w 1, h 4, 0.5 m + 5 % of the depth
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  const LiftResult rp = lift(pts, {{&cam, labels, I}}, paper);
+  const LiftResult rs = lift(pts, {{&cam, labels, I}}, ours);
+  int paper_dropped = 0, ours_dropped_open = 0, behind_pole = 0, ours_behind_dropped = 0;
+  for (std::size_t i = 0; i < road; ++i) {
+    const double u = 721 * pts[i].x() / pts[i].z();  // pixels from the centre column
+    const bool covered = pts[i].z() > 8.5 && std::abs(u) < 721 * 0.13 / 8 &&
+                         721 * 1.7 / pts[i].z() < 721 * (1.7 - 0.25) / 8;
+    if (covered) {
+      ++behind_pole;
+      ours_behind_dropped += rs.view[i] == PointView::kOccluded;
+    } else if (std::abs(u) > 721 * 0.3 / 8 + 10) {
+      paper_dropped += rp.view[i] == PointView::kOccluded;
+      ours_dropped_open += rs.view[i] == PointView::kOccluded;
+    }
+  }
+  EXPECT_GT(paper_dropped, 1000);  // the grazing-angle false drops
+  EXPECT_EQ(ours_dropped_open, 0);
+  ASSERT_GT(behind_pole, 20);
+  EXPECT_EQ(ours_behind_dropped, behind_pole);
 }
 
 TEST(Lifting, SeveralCamerasTheMostCentralViewWins) {

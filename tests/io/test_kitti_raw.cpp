@@ -59,6 +59,12 @@ TEST(KittiRaw, TimestampStreamsAreMonotonicAndFrameTimeIsMidSweep) {
   const std::vector<double>& cam_t = seq.imageTimes(0);
   ASSERT_EQ(cam_t.size(), 40u);
   for (std::size_t i = 1; i < cam_t.size(); ++i) EXPECT_GT(cam_t[i], cam_t[i - 1]);
+  // Through the Sequence interface; the camera fires when the scanner faces forward.
+  const io::Sequence& as_sequence = seq;
+  ASSERT_TRUE(as_sequence.imageTime(0, 7).has_value());
+  EXPECT_EQ(*as_sequence.imageTime(0, 7), cam_t[7]);
+  EXPECT_NEAR(*as_sequence.imageTime(0, 7), seq.frameTime(7), 0.01);
+  EXPECT_FALSE(as_sequence.imageTime(0, 40).has_value());
   ASSERT_EQ(seq.oxtsTimes().size(), 40u);
   for (std::size_t i = 1; i < 40; ++i) EXPECT_GT(seq.oxtsTimes()[i], seq.oxtsTimes()[i - 1]);
   for (std::size_t i = 0; i < seq.numFrames(); ++i) {

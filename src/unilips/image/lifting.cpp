@@ -37,6 +37,54 @@ Projection project(const std::vector<Eigen::Vector3f>& points, const CameraView&
   return out;
 }
 
+// Minimum filter of D over the non-zero cells of a (2h+1) x (2w+1) mask.
+cv::Mat minFilter(const cv::Mat& D, const cv::Mat& mask) {
+  cv::Mat out;
+  cv::erode(D, out, mask, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(kInf));
+  return out;
+}
+
+// Per-pixel hidden test of the configured rule: the minimum depths that must all be nearer than
+// d - margin for a point of depth d to be hidden (any one group suffices).
+struct Occluders {
+  std::vector<std::vector<cv::Mat>> groups;  // hidden if, for some group, every map is nearer
+};
+
+Occluders occluders(const cv::Mat& D, int w, int h, VisibilityRule rule) {
+  Occluders o;
+  if (rule == VisibilityRule::kPaper) {
+    o.groups.push_back({minFilter(D, cv::Mat::ones(2 * h + 1, 2 * w + 1, CV_8U))});
+    return o;
+  }
+  const auto part = [&](cv::Rect r) {
+    cv::Mat m = cv::Mat::zeros(2 * h + 1, 2 * w + 1, CV_8U);
+    m(r).setTo(1);
+    return minFilter(D, m);
+  };
+  o.groups.push_back({D});  // a nearer point in the same pixel
+  // Above and below within the point's own column and the columns next to it, left and right
+  // within its own row and the rows next to it: the nearer scan line below a point on the road
+  // (left-below and right-below) or a pole standing beside a point (above and below, two
+  // columns away) do not cover it.
+  const int cols = std::min(w, 1), rows = std::min(h, 1);
+  if (h > 0)
+    o.groups.push_back({part({w - cols, 0, 2 * cols + 1, h}),
+                        part({w - cols, h + 1, 2 * cols + 1, h})});
+  if (w > 0)
+    o.groups.push_back({part({0, h - rows, w, 2 * rows + 1}),
+                        part({w + 1, h - rows, w, 2 * rows + 1})});
+  return o;
+}
+
+bool hidden(const Occluders& o, const cv::Point& px, float depth, float margin) {
+  for (const auto& group : o.groups) {
+    bool all = true;
+    for (const auto& m : group) all = all && m.at<float>(px) + margin < depth;
+    if (all) return true;
+  }
+  return false;
+}
+
 // Distance of a pixel to the nearest image border, pixels.
 int borderDistance(const cv::Point& p, const core::Camera& cam) {
   return std::min({p.x, p.y, cam.width - 1 - p.x, cam.height - 1 - p.y});
@@ -71,21 +119,20 @@ LiftResult lift(const std::vector<Eigen::Vector3f>& points, const std::vector<Ca
   std::vector<int> best_border(n, -1);  // border distance of the view that gave the label
   const int w = std::max(0, config.neighbourhood_half_width_px);
   const int h = std::max(0, config.neighbourhood_half_height_px);
-  const cv::Mat kernel = cv::Mat::ones(2 * h + 1, 2 * w + 1, CV_8U);
+  const auto margin = static_cast<float>(config.visibility_margin_m);
+  const auto margin_per_m = static_cast<float>(config.visibility_margin_per_m);
   for (std::size_t c = 0; c < views.size(); ++c) {
     const CameraView& view = views[c];
     const Projection p = project(points, view, config.min_depth_m);
-    cv::Mat D_min;  // min(D(N(u,v))): the depth image eroded (minimum filter) by the window
-    if (config.occlusion_mask) {
-      const cv::Mat D = sparseDepth(p.pixel, p.depth, view.labels.size());
-      cv::erode(D, D_min, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(kInf));
-    }
+    Occluders occ;  // minimum depths over the window (or its parts)
+    if (config.occlusion_mask)
+      occ = occluders(sparseDepth(p.pixel, p.depth, view.labels.size()), w, h, config.rule);
     for (std::size_t k = 0; k < p.point.size(); ++k) {
       const int i = p.point[k];
       const cv::Point& px = p.pixel[k];
       const bool visible =
           !config.occlusion_mask ||
-          p.depth[k] <= D_min.at<float>(px) + static_cast<float>(config.visibility_margin_m);
+          !hidden(occ, px, p.depth[k], margin + p.depth[k] * margin_per_m);
       if (!visible) {
         if (r.view[i] == PointView::kOutside) r.view[i] = PointView::kOccluded;
         continue;

@@ -6,6 +6,14 @@
 // with N(u,v) a (2w+1) x (2h+1) window around the pixel; only visible points take the label of
 // their pixel. Points that project outside every image or behind every camera get no label.
 //
+// The paper's rule also drops visible points on surfaces seen at a grazing angle (road far ahead,
+// facades along the street): their neighbours on the near side are more than the margin nearer.
+// The `surrounded` rule (ours, selectable) counts a point as hidden only when nearer points lie
+// on opposite sides of it within the window -- above and below (rows v-h..v-1 and v+1..v+h of
+// columns u-1..u+1), or left and right (columns u-w..u-1 and u+1..u+w of rows v-1..v+1) -- or
+// in its own pixel: an occluder in front of a point covers it, a receding surface or an object
+// beside it only borders it.
+//
 // Several cameras: a point visible in more than one view takes the label of the view in which
 // it lies farthest from the image border (the most central view, where the segmenter saw the
 // most context); a point occluded in one view and visible in another counts as visible.
@@ -19,13 +27,26 @@
 
 namespace unilips::image {
 
+enum class VisibilityRule {
+  kPaper,       // d <= min(D(N(u,v))) + margin
+  kSurrounded,  // hidden only by nearer points on opposite sides (or in the same pixel)
+};
+
 struct LiftingConfig {
   bool occlusion_mask = true;         // false: every projected point takes its pixel's label
+  // Default ours: on the simulated benchmark the paper's rule (5 x 5 window) drops 2.7 % of the
+  // points in view, of which 39 % are truly hidden; `surrounded` drops 0.6 %, 83 % truly hidden,
+  // and raises the lifted mIoU more (BENCHMARK.md, "Lifting").
+  VisibilityRule rule = VisibilityRule::kSurrounded;
   double visibility_margin_m = 0.5;   // the paper's 0.5 m
+  // Ours: the margin grows with the point's depth d, margin + d * margin_per_m (0 = the paper's
+  // constant margin); at long range the LiDAR's samples are too sparse to tell a gap in an
+  // occluder from a covered point.
+  double visibility_margin_per_m = 0.05;
   // N(u,v), half sizes in pixels (the paper does not give them; chosen by measurement on the
   // simulated benchmark, see BENCHMARK.md): window (2w+1) wide, (2h+1) tall.
-  int neighbourhood_half_width_px = 2;
-  int neighbourhood_half_height_px = 2;
+  int neighbourhood_half_width_px = 1;
+  int neighbourhood_half_height_px = 4;  // LiDAR rows lie ~4-6 px apart in a KITTI image
   double min_depth_m = 0.5;  // points nearer than this to a camera's image plane are not lifted
 };
 

@@ -159,6 +159,12 @@ cv::Mat KittiRawSequence::image(std::size_t camera, std::size_t i) const {
   return readColorImage(camera_dirs_[camera] / (frameName(i) + ".png"));
 }
 
+std::optional<double> KittiRawSequence::imageTime(std::size_t camera, std::size_t i) const {
+  const auto& t = imageTimes(camera);
+  if (i < t.size()) return t[i];
+  return std::nullopt;
+}
+
 const std::vector<double>& KittiRawSequence::imageTimes(std::size_t camera) const {
   checkIndex(camera, cameras_.size(), "camera");
   return camera_times_[camera];

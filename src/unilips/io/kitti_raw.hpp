@@ -33,6 +33,8 @@ class KittiRawSequence : public Sequence {
   core::PointCloud scan(std::size_t i) const override;
   const std::vector<core::Camera>& cameras() const override { return cameras_; }
   cv::Mat image(std::size_t camera, std::size_t i) const override;
+  // From image_0i/timestamps.txt (line i); empty without the file or past its end.
+  std::optional<double> imageTime(std::size_t camera, std::size_t i) const override;
   const std::vector<core::ImuSample>& imu() const override { return imu_; }
   Eigen::Isometry3d T_lidar_imu() const override { return T_velo_imu_; }
   std::optional<std::vector<Eigen::Isometry3d>> referencePoses() const override;

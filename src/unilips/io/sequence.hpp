@@ -34,6 +34,11 @@ class Sequence {
   virtual core::PointCloud scan(std::size_t i) const = 0;
   virtual const std::vector<core::Camera>& cameras() const = 0;
   virtual cv::Mat image(std::size_t camera, std::size_t i) const = 0;  // BGR 8-bit
+  // Exposure time (s, log clock) of camera's image of frame i, when the log gives one.
+  virtual std::optional<double> imageTime(std::size_t camera, std::size_t i) const {
+    (void)camera, (void)i;
+    return std::nullopt;
+  }
   virtual const std::vector<core::ImuSample>& imu() const = 0;         // all samples, sorted
   // IMU -> LiDAR extrinsic (maps IMU-frame vectors into the LiDAR frame); identity without IMU.
   virtual Eigen::Isometry3d T_lidar_imu() const { return Eigen::Isometry3d::Identity(); }

@@ -4,6 +4,7 @@
 
 #include "unilips/eval/mos.hpp"
 #include "unilips/eval/odometry.hpp"
+#include "unilips/eval/semantic.hpp"
 
 namespace unilips::pipeline {
 
@@ -52,6 +53,21 @@ void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& r, Met
     m["map.ha"] = r.map_scores.ha_pct;
     m["map.sa_parked"] = r.parked_kept_pct;
   }
+}
+
+void addImageMetrics(const ImageStageResult& r, Metrics& m) {
+  if (!r.ran) return;
+  m["runtime.lifting_s"] = r.lifting_s;
+  m["lifting.points_inside"] = static_cast<double>(r.points_inside);
+  m["lifting.occluded_pct"] =
+      r.points_inside ? 100.0 * static_cast<double>(r.points_occluded) / r.points_inside : 0;
+  if (!r.has_scores) return;
+  const eval::IoUResult with = eval::computeIoU(r.with_mask);
+  m["semantics.miou_lifted"] = with.miou_pct;
+  m["semantics.miou_lifted_no_occlusion"] = eval::computeIoU(r.without_mask).miou_pct;
+  for (int c = 1; c < eval::kNumTrainClasses; ++c)
+    if (with.defined[c])
+      m["semantics.iou_lifted." + std::string(eval::trainClassName(c))] = with.iou_pct[c];
 }
 
 std::string metricsJson(const Metrics& metrics) {

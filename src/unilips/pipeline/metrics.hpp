@@ -5,6 +5,7 @@
 #include <string>
 
 #include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
 #include "unilips/pipeline/mapping_stage.hpp"
 
@@ -19,6 +20,11 @@ Metrics lidarBranchMetrics(const io::Sequence& seq, const LidarBranchResult& res
 // mapping.* (refined poses against the reference), map.* (DynamicMap SA/DA/AA/HA of M when the
 // log has labels), runtime.mapping_s; added to `metrics`.
 void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& result, Metrics& metrics);
+
+// semantics.miou_lifted / _no_occlusion (SemanticKITTI 19 classes over the points inside the
+// camera view, when the log has labels), per-class semantics.iou_lifted.<class>,
+// lifting.occluded_pct, runtime.lifting_s; nothing when the stage did not run.
+void addImageMetrics(const ImageStageResult& result, Metrics& metrics);
 
 std::string metricsJson(const Metrics& metrics);
 

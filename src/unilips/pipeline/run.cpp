@@ -14,6 +14,19 @@
 
 namespace unilips::pipeline {
 namespace fs = std::filesystem;
+namespace {
+
+std::string imageLogLines(const ImageStageResult& r) {
+  if (!r.ran) return "lifting skipped: no 2D label maps (labels2d.source)\n";
+  return fmt::format(
+      "lifting {:.2f} s from {}: {} points in a camera view, {} dropped as occluded, {} labelled"
+      "{}\n",
+      r.lifting_s, r.source, r.points_inside, r.points_occluded, r.points_labelled,
+      r.frames_without_maps ? fmt::format(" ({} frames had no label map)", r.frames_without_maps)
+                            : std::string());
+}
+
+}  // namespace
 
 RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const RunConfig& config,
                        const Progress& progress) {
@@ -49,8 +62,15 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     observations[k] = static_cast<uint32_t>(mapped.map.observed_by[k].size());
   io::writePly(tmp / "map" / "static.ply", mapped.map.points,
                {io::PlyField{"observations", {}, observations}});
+  const ImageStageResult lifted =
+      runImageStage(*seq, lidar.deskewed, mapped.refined.T_world_scan, config.image, progress);
+  if (lifted.ran)
+    for (std::size_t i = 0; i < seq->numFrames(); ++i)
+      io::writeLabels(tmp / "lifted" / (seq->frameName(i) + ".label"),
+                      std::vector<uint32_t>(lifted.lifted[i].begin(), lifted.lifted[i].end()));
   Metrics metrics = lidarBranchMetrics(*seq, lidar);
   addMappingMetrics(*seq, mapped, metrics);
+  addImageMetrics(lifted, metrics);
   RunSummary summary;
   summary.frames = seq->numFrames();
   summary.metrics_json = metricsJson(metrics);
@@ -59,22 +79,32 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
       tmp / "log.txt",
       fmt::format("input {} ({}, {} frames)\nodometry {:.2f} s ({} frames with the IMU prior)\n"
                   "mos_init {:.2f} s\nmapping {:.2f} s ({} keyframes, {} verified loops)\n"
-                  "static map {:.2f} s ({} points)\n",
+                  "static map {:.2f} s ({} points)\n{}",
                   input.string(), seq->format(), seq->numFrames(), lidar.odometry_s,
                   lidar.frames_with_imu, lidar.mos_s, mapped.mapping_s,
                   mapped.refined.keyframes.size(), mapped.refined.loops.size(), mapped.map_s,
-                  mapped.map.points.size()));
+                  mapped.map.points.size(), imageLogLines(lifted)));
   const auto& o = config.lidar.odometry;
   const auto& m = config.lidar.mos;
+  const auto& li = config.image.lifting;
   io::writeTextAtomic(
       tmp / "run.yaml",
       fmt::format("# unilips run: resolved configuration\nversion: 0.1.0\ninput: {}\n"
                   "odometry:\n  max_range_m: {}\n  min_range_m: {}\n  voxel_m: {}\n"
                   "  ground_as_plane: {}\n  use_imu: {}\nmos:\n  window: {}\n"
-                  "  free_space_margin_m: {}\n  min_conflicts: {}\n",
+                  "  free_space_margin_m: {}\n  min_conflicts: {}\n"
+                  "labels2d:\n  source: {}\n  folder: {}\n  table: {}\n"
+                  "lifting:\n  occlusion_mask: {}\n  visibility_rule: {}\n  visibility_margin_m: {}\n"
+                  "  neighbourhood_half_width_px: {}\n  neighbourhood_half_height_px: {}\n"
+                  "  min_depth_m: {}\n  compensate_ego_motion: {}\n",
                   fs::absolute(input).string(), o.max_range_m, o.min_range_m, o.voxel_m,
                   o.ground_as_plane, config.lidar.use_imu, m.window, m.free_space_margin_m,
-                  m.min_conflicts));
+                  m.min_conflicts, config.image.labels.source, config.image.labels.folder.string(),
+                  config.image.labels.table.string(), li.occlusion_mask,
+                  li.rule == image::VisibilityRule::kPaper ? "paper" : "surrounded",
+                  li.visibility_margin_m,
+                  li.neighbourhood_half_width_px, li.neighbourhood_half_height_px, li.min_depth_m,
+                  config.image.compensate_ego_motion));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);
   return summary;

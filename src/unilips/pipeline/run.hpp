@@ -1,12 +1,14 @@
 #pragma once
 // `unilips run`: the pipeline stages on any readable sequence, into the output folder layout of
 // DESIGN.md. Written so far: poses/odometry.txt, mos_init/<frame>.label, poses/refined.txt,
-// map/static.ply, run.yaml, log.txt and metrics.json (figures against the log's ground truth
+// map/static.ply, lifted/<frame>.label (when the log has 2D label maps), run.yaml, log.txt and
+// metrics.json (figures against the log's ground truth
 // when it has some). The folder is built as OUT.partial and renamed when complete.
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
 #include "unilips/pipeline/mapping_stage.hpp"
 
@@ -15,6 +17,7 @@ namespace unilips::pipeline {
 struct RunConfig {
   LidarBranchConfig lidar;
   MappingStageConfig mapping;
+  ImageStageConfig image;
   bool overwrite = false;  // replace OUT when it is an earlier run's output
 };
 

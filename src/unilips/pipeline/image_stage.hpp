@@ -1,0 +1,54 @@
+#pragma once
+// The image branch over a sequence (§3.2): 2D label maps from a LabelSource, lifted onto every
+// deskewed scan with the occlusion-aware visibility rule. Scans are moved to each image's
+// exposure time with the refined poses (the camera fires a little after the scan's reference
+// time; at 10 m/s a 10 ms lag is 10 cm). With ground truth, the lifted labels are scored with
+// and without the occlusion mask over the points inside the camera view.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "unilips/eval/semantic.hpp"
+#include "unilips/image/lifting.hpp"
+#include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/label_source.hpp"
+#include "unilips/pipeline/lidar_branch.hpp"
+
+namespace unilips::pipeline {
+
+struct ImageStageConfig {
+  LabelSourceConfig labels;
+  image::LiftingConfig lifting;
+  bool compensate_ego_motion = true;  // move scans to the exposure time when the log has it
+};
+
+struct ImageStageResult {
+  bool ran = false;                          // false: no label source (stage skipped)
+  std::string source;                        // LabelSource::describe()
+  std::vector<std::vector<uint16_t>> lifted;  // per frame, per point (0 = no label)
+  std::size_t points_inside = 0, points_occluded = 0, points_labelled = 0;
+  std::size_t frames_without_maps = 0;  // frames where no camera had a label map
+  bool has_scores = false;              // the log has per-point ground truth
+  eval::ConfusionMatrix with_mask, without_mask;  // over points inside the camera view
+  double lifting_s = 0;  // wall time, label-map reading included, scoring excluded
+};
+
+// One frame: label maps of every camera (empty Mat = none) lifted onto the deskewed points.
+// T_world_scan: the refined pose of every frame (used to interpolate the exposure poses).
+image::LiftResult liftFrame(const io::Sequence& seq, std::size_t frame,
+                            const std::vector<Eigen::Vector3f>& points,
+                            const std::vector<cv::Mat>& label_maps,
+                            const std::vector<Eigen::Isometry3d>& T_world_scan,
+                            const ImageStageConfig& config);
+
+// The scan-to-exposure transform of camera c at frame i (identity without an image time).
+Eigen::Isometry3d exposureFromScan(const io::Sequence& seq, std::size_t camera, std::size_t frame,
+                                   const std::vector<Eigen::Isometry3d>& T_world_scan);
+
+ImageStageResult runImageStage(const io::Sequence& seq,
+                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                               const std::vector<Eigen::Isometry3d>& T_world_scan,
+                               const ImageStageConfig& config, const Progress& progress = {});
+
+}  // namespace unilips::pipeline

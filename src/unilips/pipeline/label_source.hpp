@@ -1,0 +1,53 @@
+#pragma once
+// Where the 2D label maps L_t come from (§3.2), behind one interface:
+//   folder     PNG label maps computed elsewhere, <folder>/<camera>/<frame>.png, 8- or 16-bit
+//              class ids in any label space, mapped to SemanticKITTI by a label table;
+//   simulator  the simulated segmenter's maps that `unilips simulate` writes (INPUT/seg2d),
+//              already SemanticKITTI ids;
+//   auto       simulator when INPUT/seg2d exists, otherwise none;
+//   none       no 2D labels: the lifting stage is skipped.
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "unilips/core/label_table.hpp"
+#include "unilips/io/sequence.hpp"
+
+namespace unilips::pipeline {
+
+struct LabelSourceConfig {
+  std::string source = "auto";         // auto | folder | simulator | none
+  std::filesystem::path folder;        // folder source (the CLI resolves it from the config file)
+  std::filesystem::path table;         // its label table YAML (empty: SemanticKITTI ids)
+};
+
+class LabelSource {
+ public:
+  virtual ~LabelSource() = default;
+  virtual std::string describe() const = 0;  // for the log, e.g. "folder /data/seg (cityscapes)"
+  // CV_16UC1 SemanticKITTI ids, the camera's size; empty when this frame has no label map.
+  // Throws io::InputError on an unreadable map or one of the wrong size.
+  virtual cv::Mat labels(std::size_t camera, std::size_t frame) const = 0;
+};
+
+// Throws io::InputError (naming the folder or table) or std::invalid_argument (unknown source).
+// Returns nullptr for "none", and for "auto" when the log has no label maps.
+std::unique_ptr<LabelSource> makeLabelSource(const LabelSourceConfig& config,
+                                             const io::Sequence& seq);
+
+// A source over label maps already decoded (tests, and the f_seg ensemble's output).
+class FolderLabelSource : public LabelSource {
+ public:
+  FolderLabelSource(std::filesystem::path folder, core::LabelTable table, const io::Sequence& seq);
+  std::string describe() const override;
+  cv::Mat labels(std::size_t camera, std::size_t frame) const override;
+
+ private:
+  std::filesystem::path folder_;
+  core::LabelTable table_;
+  const io::Sequence& seq_;
+};
+
+}  // namespace unilips::pipeline

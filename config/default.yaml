@@ -27,3 +27,45 @@ simulate:
     gyro_bias_rad_s: 0.0005
     accel_bias_walk: 0.002     # m/s^2 per sqrt(s)
     gyro_bias_walk: 0.0001     # rad/s per sqrt(s)
+
+# `unilips run --config FILE` reads the sections below; relative paths are from this file's
+# folder.
+labels2d:                 # where the 2D label maps come from (§3.2)
+  source: auto            # auto (the simulator's seg2d/ when present, else none) | folder |
+                          # ensemble | simulator | none
+  folder: ""              # folder source: <folder>/<camera>/<frame>.png, 8- or 16-bit class ids
+  table: ""               # their label table (label_tables/*.yaml); empty = SemanticKITTI ids
+
+fseg:                     # the f_seg ensemble (labels2d.source: ensemble); docs/fseg.md gives
+                          # the tensor contract of each model and how to export them
+  # mask_generator: models/sam2_masks.pt
+  # closed_set:
+  #   - {model: models/oneformer_coco.pt, label_table: label_tables/coco_panoptic.yaml}
+  #   - {model: models/oneformer_ade20k.pt, label_table: label_tables/ade20k.yaml}
+  #   - {model: models/oneformer_cityscapes.pt, label_table: label_tables/cityscapes.yaml}
+  # captioner: models/blip_words.pt
+  # image_text_scorer: models/clip_image.pt
+  # text_embeddings: models/clip_text_embeddings.pt
+  # pixel_scorer: models/clipseg.pt
+  # pixel_text_embeddings: ""   # empty: text_embeddings
+  vocabulary: fseg/vocabulary.yaml
+  top_k: 3                # shortlist after the image-text re-ranking (paper: 3)
+  tight_crop_scale: 1.0   # crops, x the mask's box: image-text scorer ...
+  caption_crop_scale: 1.5 # ... captioner ...
+  pixel_crop_scale: 2.0   # ... per-pixel scorer (ours: the paper names no user of the 2.0x crop)
+  min_crop_px: 16         # smallest crop side, pixels
+  mask_downsample: 2      # the mask generator sees the frame shrunk by this factor (ours)
+  min_mask_pixels: 64     # smaller masks take the closed-set vote (ours)
+  num_threads: 2          # LibTorch threads
+
+lifting:                  # occlusion-aware lifting of the 2D labels onto the scans (§3.2)
+  occlusion_mask: true
+  visibility_rule: surrounded   # paper: d <= min(D(N(u,v))) + margin (the paper itself: margin
+                          # per m 0, window 2 x 2) | surrounded (ours):
+                          # hidden only by nearer points on opposite sides (see README)
+  visibility_margin_m: 0.5      # the paper's 0.5 m
+  visibility_margin_per_m: 0.05 # ours: + 5 % of the depth (0 = the paper's constant margin)
+  neighbourhood_half_width_px: 1    # N(u,v) is (2w+1) x (2h+1) px; not given by the paper:
+  neighbourhood_half_height_px: 4   # chosen on the simulated drive (BENCHMARK.md, "Lifting")
+  min_depth_m: 0.5        # nearer points are not lifted
+  compensate_ego_motion: true   # move each scan to the image's exposure time

@@ -55,6 +55,35 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
                {{"source", [&](const YAML::Node& n) { l.source = n.as<std::string>(); }},
                 {"folder", [&](const YAML::Node& n) { l.folder = path(n); }},
                 {"table", [&](const YAML::Node& n) { l.table = path(n); }}});
+  auto& ef = l.ensemble_files;
+  auto& ec = l.ensemble;
+  applySection(
+      file, root, "fseg",
+      {{"mask_generator", [&](const YAML::Node& n) { ef.mask_generator = path(n); }},
+       {"closed_set",
+        [&](const YAML::Node& n) {
+          if (!n.IsSequence()) throw std::invalid_argument("must be a list of {model, label_table}");
+          ef.closed_set.clear();
+          for (const auto& e : n) {
+            if (!e.IsMap() || !e["model"] || !e["label_table"])
+              throw std::invalid_argument("each entry needs model and label_table");
+            ef.closed_set.push_back({path(e["model"]), path(e["label_table"])});
+          }
+        }},
+       {"captioner", [&](const YAML::Node& n) { ef.captioner = path(n); }},
+       {"image_text_scorer", [&](const YAML::Node& n) { ef.image_text_scorer = path(n); }},
+       {"text_embeddings", [&](const YAML::Node& n) { ef.text_embeddings = path(n); }},
+       {"pixel_scorer", [&](const YAML::Node& n) { ef.pixel_scorer = path(n); }},
+       {"pixel_text_embeddings", [&](const YAML::Node& n) { ef.pixel_text_embeddings = path(n); }},
+       {"vocabulary", [&](const YAML::Node& n) { ef.vocabulary = path(n); }},
+       {"top_k", [&](const YAML::Node& n) { ec.top_k = n.as<int>(); }},
+       {"tight_crop_scale", [&](const YAML::Node& n) { ec.tight_crop_scale = n.as<double>(); }},
+       {"caption_crop_scale", [&](const YAML::Node& n) { ec.caption_crop_scale = n.as<double>(); }},
+       {"pixel_crop_scale", [&](const YAML::Node& n) { ec.pixel_crop_scale = n.as<double>(); }},
+       {"min_crop_px", [&](const YAML::Node& n) { ec.min_crop_px = n.as<int>(); }},
+       {"mask_downsample", [&](const YAML::Node& n) { ec.mask_downsample = n.as<int>(); }},
+       {"min_mask_pixels", [&](const YAML::Node& n) { ec.min_mask_pixels = n.as<int>(); }},
+       {"num_threads", [&](const YAML::Node& n) { ec.num_threads = n.as<int>(); }}});
   auto& li = c.image.lifting;
   applySection(
       file, root, "lifting",
@@ -67,6 +96,8 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
           li.rule = v == "paper" ? image::VisibilityRule::kPaper : image::VisibilityRule::kSurrounded;
         }},
        {"visibility_margin_m", [&](const YAML::Node& n) { li.visibility_margin_m = n.as<double>(); }},
+       {"visibility_margin_per_m",
+        [&](const YAML::Node& n) { li.visibility_margin_per_m = n.as<double>(); }},
        {"neighbourhood_half_width_px",
         [&](const YAML::Node& n) { li.neighbourhood_half_width_px = n.as<int>(); }},
        {"neighbourhood_half_height_px",

@@ -1,6 +1,6 @@
 #pragma once
 // Reads sections of a unilips YAML config (config/default.yaml documents every key): `simulate:`
-// into a SimConfig; `labels2d:` and `lifting:` into a RunConfig (relative paths are taken from
+// into a SimConfig; `labels2d:`, `fseg:` and `lifting:` into a RunConfig (relative paths are taken from
 // the config file's folder). Unknown keys and wrong types are errors naming the file and key.
 #include <filesystem>
 

@@ -104,8 +104,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 50))
       ->capture_default_str();
   run->add_option("--labels2d", run_config.image.labels.source,
-                  "2D label maps: auto | folder | simulator | none")
-      ->check(CLI::IsMember({"auto", "folder", "simulator", "none"}))
+                  "2D label maps: auto | folder | ensemble (fseg: section of --config) | "
+                  "simulator | none")
+      ->check(CLI::IsMember({"auto", "folder", "ensemble", "simulator", "none"}))
       ->capture_default_str();
   run->add_option("--labels2d-folder", run_config.image.labels.folder,
                   "Folder of label maps <camera>/<frame>.png (implies --labels2d folder)")

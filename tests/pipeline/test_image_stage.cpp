@@ -39,50 +39,70 @@ const Drive& simulatedDrive() {
 
 }  // namespace
 
-TEST(ImageStage, OcclusionMaskRaisesLiftedMiouAndDropsTrulyHiddenPoints) {
-  const Drive& d = simulatedDrive();
+struct Scored {
+  double miou_with = 0, miou_without = 0;
+  std::size_t inside = 0, dropped = 0, hidden = 0;  // dropped: inside the true image
+  double hiddenPct() const { return dropped ? 100.0 * hidden / dropped : 0; }
+};
+
+// Lifts the drive with exact poses (the test isolates the lifting) and checks every dropped
+// point against the ground-truth depth rendered by the true camera (the log's calibration is
+// off by the simulated calibration error): truly hidden = the true camera sees a surface at
+// least 0.3 m nearer along the point's ray.
+Scored liftAndScore(const Drive& d, const pipeline::ImageStageConfig& config) {
   const auto seq = io::openSequence(d.dir);
-  const auto poses = *seq->referencePoses();  // exact poses: the test isolates the lifting
+  const auto poses = *seq->referencePoses();
   std::vector<std::vector<Eigen::Vector3f>> scans;
   for (std::size_t i = 0; i < seq->numFrames(); ++i)
     scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
-  pipeline::ImageStageConfig config;  // labels2d auto: the simulator's segmenter maps
   const pipeline::ImageStageResult r = pipeline::runImageStage(*seq, scans, poses, config);
-  ASSERT_TRUE(r.ran);
-  ASSERT_TRUE(r.has_scores);
-  const double with = eval::computeIoU(r.with_mask).miou_pct;
-  const double without = eval::computeIoU(r.without_mask).miou_pct;
-  std::printf("lifted mIoU %.2f with the occlusion mask, %.2f without; %zu of %zu dropped\n", with,
-              without, r.points_occluded, r.points_inside);
-  EXPECT_GT(with, without + 0.3);  // measured: 42.91 vs 42.32
-  EXPECT_GT(with, 40.0);  // the simulated segmenter's pixel mIoU is ~60 %
+  EXPECT_TRUE(r.ran && r.has_scores);
   EXPECT_EQ(r.with_mask.total(), r.without_mask.total());  // the same points are scored
-
-  // Every dropped point against the ground-truth depth rendered by the true camera (the log's
-  // calibration is off by the simulated calibration error).
+  Scored s;
+  s.miou_with = eval::computeIoU(r.with_mask).miou_pct;
+  s.miou_without = eval::computeIoU(r.without_mask).miou_pct;
+  s.inside = r.points_inside;
   const core::Camera truth = sim::perturbedCamera(sim::rigCamera(), d.config.world.seed,
                                                   d.config.calib_error_deg, d.config.calib_error_m);
-  std::size_t dropped = 0, hidden = 0;
   for (std::size_t i = 0; i < seq->numFrames(); ++i) {
-    const cv::Mat gt_depth =
-        io::readDepthPng(d.dir / "gt" / "depth_image_02" / (seq->frameName(i) + ".png"));
-    const cv::Mat maps = io::readLabelPng(d.dir / "seg2d" / "image_02" / (seq->frameName(i) + ".png"));
+    const std::string name = seq->frameName(i) + ".png";
+    const cv::Mat gt_depth = io::readDepthPng(d.dir / "gt" / "depth_image_02" / name);
+    const cv::Mat maps = io::readLabelPng(d.dir / "seg2d" / "image_02" / name);
     const image::LiftResult lifted = pipeline::liftFrame(*seq, i, scans[i], {maps}, poses, config);
     const Eigen::Isometry3d T_exposure_scan = pipeline::exposureFromScan(*seq, 0, i, poses);
     for (std::size_t k = 0; k < scans[i].size(); ++k) {
       if (lifted.view[k] != image::PointView::kOccluded) continue;
       const auto px = truth.project(T_exposure_scan * scans[i][k].cast<double>());
       if (!px) continue;  // dropped near the border, outside the true image
-      ++dropped;
+      ++s.dropped;
       const float gt = gt_depth.at<float>(static_cast<int>(px->v), static_cast<int>(px->u));
-      // Truly hidden: the true camera sees a surface at least 0.3 m nearer along this ray.
-      hidden += gt > 0 && gt < px->depth - 0.3;
+      s.hidden += gt > 0 && gt < px->depth - 0.3;
     }
   }
-  ASSERT_GT(dropped, 500u);
-  const double hidden_pct = 100.0 * static_cast<double>(hidden) / static_cast<double>(dropped);
-  std::printf("%.1f %% of %zu dropped points are hidden in the ground truth\n", hidden_pct, dropped);
-  EXPECT_GE(hidden_pct, 80.0);  // measured: 82.9 %
+  std::printf("lifted mIoU %.2f with the mask, %.2f without; %zu of %zu dropped, %.1f %% of them "
+              "hidden in the ground truth\n",
+              s.miou_with, s.miou_without, s.dropped, s.inside, s.hiddenPct());
+  return s;
+}
+
+TEST(ImageStage, OcclusionMaskRaisesLiftedMiouAndDropsTrulyHiddenPoints) {
+  const Drive& d = simulatedDrive();
+  pipeline::ImageStageConfig config;  // labels2d auto: the simulator's segmenter maps
+  const Scored ours = liftAndScore(d, config);
+  EXPECT_GT(ours.miou_with, ours.miou_without + 0.3);  // measured: 42.91 vs 42.32
+  EXPECT_GT(ours.miou_with, 40.0);  // the simulated segmenter's pixel mIoU is ~60 %
+  ASSERT_GT(ours.dropped, 500u);
+  EXPECT_GE(ours.hiddenPct(), 80.0);  // measured: 82.9 %
+
+  // The paper's rule as the paper gives it (5 x 5 window, constant 0.5 m margin) also raises
+  // the mIoU, but most of what it drops is visible: surfaces at a grazing angle.
+  config.lifting.rule = image::VisibilityRule::kPaper;
+  config.lifting.neighbourhood_half_width_px = config.lifting.neighbourhood_half_height_px = 2;
+  config.lifting.visibility_margin_per_m = 0;
+  const Scored paper = liftAndScore(d, config);
+  EXPECT_GT(paper.miou_with, paper.miou_without);  // measured: 42.70 vs 42.32
+  EXPECT_LT(paper.hiddenPct(), 60.0);              // measured: 38.5 %
+  EXPECT_GT(ours.miou_with, paper.miou_with);
 }
 
 TEST(ImageStage, NoLabelSourceSkipsTheStage) {

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "unilips/core/se3.hpp"
+#include "unilips/io/image_png.hpp"
 
 namespace unilips::pipeline {
 
@@ -43,7 +44,8 @@ image::LiftResult liftFrame(const io::Sequence& seq, std::size_t frame,
 ImageStageResult runImageStage(const io::Sequence& seq,
                                const std::vector<std::vector<Eigen::Vector3f>>& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
-                               const ImageStageConfig& config, const Progress& progress) {
+                               const ImageStageConfig& config, const Progress& progress,
+                               const std::filesystem::path& seg2d_dir) {
   const auto start = std::chrono::steady_clock::now();
   ImageStageResult r;
   const auto source = makeLabelSource(config.labels, seq);
@@ -61,6 +63,8 @@ ImageStageResult runImageStage(const io::Sequence& seq,
     bool any = false;
     for (std::size_t c = 0; c < maps.size(); ++c) {
       maps[c] = source->labels(c, i);
+      if (source->computed() && !seg2d_dir.empty() && !maps[c].empty())
+        io::writeLabelPng(seg2d_dir / seq.cameras()[c].name / (seq.frameName(i) + ".png"), maps[c]);
       any = any || !maps[c].empty();
     }
     if (!any) ++r.frames_without_maps;

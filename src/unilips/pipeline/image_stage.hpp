@@ -6,6 +6,7 @@
 // and without the occlusion mask over the points inside the camera view.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -46,9 +47,12 @@ image::LiftResult liftFrame(const io::Sequence& seq, std::size_t frame,
 Eigen::Isometry3d exposureFromScan(const io::Sequence& seq, std::size_t camera, std::size_t frame,
                                    const std::vector<Eigen::Isometry3d>& T_world_scan);
 
+// seg2d_dir (optional): where maps computed here (the ensemble) are written as
+// <seg2d_dir>/<camera>/<frame>.png, SemanticKITTI ids.
 ImageStageResult runImageStage(const io::Sequence& seq,
                                const std::vector<std::vector<Eigen::Vector3f>>& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
-                               const ImageStageConfig& config, const Progress& progress = {});
+                               const ImageStageConfig& config, const Progress& progress = {},
+                               const std::filesystem::path& seg2d_dir = {});
 
 }  // namespace unilips::pipeline

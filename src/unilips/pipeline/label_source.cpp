@@ -43,6 +43,21 @@ cv::Mat FolderLabelSource::labels(std::size_t camera, std::size_t frame) const {
   return image::mapLabelImage(raw, table_);
 }
 
+EnsembleLabelSource::EnsembleLabelSource(fseg::Ensemble ensemble, const io::Sequence& seq)
+    : ensemble_(std::move(ensemble)), seq_(seq) {
+  if (seq_.cameras().empty())
+    throw io::InputError(seq_.root(), "labels2d.source is ensemble but the log has no cameras");
+}
+
+cv::Mat EnsembleLabelSource::labels(std::size_t camera, std::size_t frame) const {
+  const cv::Mat bgr = seq_.image(camera, frame);  // throws InputError naming the image
+  const core::Camera& cam = seq_.cameras().at(camera);
+  if (bgr.cols != cam.width || bgr.rows != cam.height)
+    throw io::InputError(seq_.root(), "image " + seq_.frameName(frame) + " of " + cam.name +
+                                          " is not the calibrated size");
+  return ensemble_.segment(bgr);
+}
+
 std::unique_ptr<LabelSource> makeLabelSource(const LabelSourceConfig& config,
                                              const io::Sequence& seq) {
   const fs::path simulated = seq.root() / "seg2d";
@@ -61,6 +76,9 @@ std::unique_ptr<LabelSource> makeLabelSource(const LabelSourceConfig& config,
         config.table.empty() ? core::LabelTable::semanticKitti() : io::readLabelTable(config.table);
     return std::make_unique<FolderLabelSource>(folder, std::move(table), seq);
   }
+  if (config.source == "ensemble")
+    return std::make_unique<EnsembleLabelSource>(
+        fseg::loadEnsemble(config.ensemble_files, config.ensemble), seq);
   throw std::invalid_argument("labels2d.source: unknown source '" + config.source +
                               "' (auto, folder, simulator, ensemble or none)");
 }

@@ -2,6 +2,8 @@
 // Where the 2D label maps L_t come from (§3.2), behind one interface:
 //   folder     PNG label maps computed elsewhere, <folder>/<camera>/<frame>.png, 8- or 16-bit
 //              class ids in any label space, mapped to SemanticKITTI by a label table;
+//   ensemble   the f_seg ensemble (§3.2) run here on the log's camera images, from TorchScript
+//              models (fseg::loadEnsemble; docs/fseg.md); its maps are written to OUT/seg2d;
 //   simulator  the simulated segmenter's maps that `unilips simulate` writes (INPUT/seg2d),
 //              already SemanticKITTI ids;
 //   auto       simulator when INPUT/seg2d exists, otherwise none;
@@ -13,14 +15,18 @@
 #include <string>
 
 #include "unilips/core/label_table.hpp"
+#include "unilips/fseg/config.hpp"
+#include "unilips/fseg/loader.hpp"
 #include "unilips/io/sequence.hpp"
 
 namespace unilips::pipeline {
 
 struct LabelSourceConfig {
-  std::string source = "auto";         // auto | folder | simulator | none
-  std::filesystem::path folder;        // folder source (the CLI resolves it from the config file)
-  std::filesystem::path table;         // its label table YAML (empty: SemanticKITTI ids)
+  std::string source = "auto";   // auto | folder | ensemble | simulator | none
+  std::filesystem::path folder;  // folder source (the CLI resolves it from the config file)
+  std::filesystem::path table;   // its label table YAML (empty: SemanticKITTI ids)
+  fseg::EnsembleFiles ensemble_files;  // ensemble source: the models, tables, vocabulary
+  fseg::EnsembleConfig ensemble;       // ... and its parameters
 };
 
 class LabelSource {
@@ -30,6 +36,8 @@ class LabelSource {
   // CV_16UC1 SemanticKITTI ids, the camera's size; empty when this frame has no label map.
   // Throws io::InputError on an unreadable map or one of the wrong size.
   virtual cv::Mat labels(std::size_t camera, std::size_t frame) const = 0;
+  // True when the maps are computed here (not read from files): the stage then writes them.
+  virtual bool computed() const { return false; }
 };
 
 // Throws io::InputError (naming the folder or table) or std::invalid_argument (unknown source).
@@ -37,7 +45,6 @@ class LabelSource {
 std::unique_ptr<LabelSource> makeLabelSource(const LabelSourceConfig& config,
                                              const io::Sequence& seq);
 
-// A source over label maps already decoded (tests, and the f_seg ensemble's output).
 class FolderLabelSource : public LabelSource {
  public:
   FolderLabelSource(std::filesystem::path folder, core::LabelTable table, const io::Sequence& seq);
@@ -47,6 +54,19 @@ class FolderLabelSource : public LabelSource {
  private:
   std::filesystem::path folder_;
   core::LabelTable table_;
+  const io::Sequence& seq_;
+};
+
+// The f_seg ensemble on the log's images (BGR from io::Sequence::image).
+class EnsembleLabelSource : public LabelSource {
+ public:
+  EnsembleLabelSource(fseg::Ensemble ensemble, const io::Sequence& seq);
+  std::string describe() const override { return "f_seg ensemble"; }
+  cv::Mat labels(std::size_t camera, std::size_t frame) const override;
+  bool computed() const override { return true; }
+
+ private:
+  fseg::Ensemble ensemble_;
   const io::Sequence& seq_;
 };
 

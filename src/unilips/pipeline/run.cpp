@@ -63,7 +63,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   io::writePly(tmp / "map" / "static.ply", mapped.map.points,
                {io::PlyField{"observations", {}, observations}});
   const ImageStageResult lifted =
-      runImageStage(*seq, lidar.deskewed, mapped.refined.T_world_scan, config.image, progress);
+      runImageStage(*seq, lidar.deskewed, mapped.refined.T_world_scan, config.image, progress,
+                    tmp / "seg2d");
   if (lifted.ran)
     for (std::size_t i = 0; i < seq->numFrames(); ++i)
       io::writeLabels(tmp / "lifted" / (seq->frameName(i) + ".label"),
@@ -96,14 +97,15 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                   "labels2d:\n  source: {}\n  folder: {}\n  table: {}\n"
                   "lifting:\n  occlusion_mask: {}\n  visibility_rule: {}\n  visibility_margin_m: {}\n"
                   "  neighbourhood_half_width_px: {}\n  neighbourhood_half_height_px: {}\n"
-                  "  min_depth_m: {}\n  compensate_ego_motion: {}\n",
+                  "  visibility_margin_per_m: {}\n  min_depth_m: {}\n  compensate_ego_motion: {}\n",
                   fs::absolute(input).string(), o.max_range_m, o.min_range_m, o.voxel_m,
                   o.ground_as_plane, config.lidar.use_imu, m.window, m.free_space_margin_m,
                   m.min_conflicts, config.image.labels.source, config.image.labels.folder.string(),
                   config.image.labels.table.string(), li.occlusion_mask,
                   li.rule == image::VisibilityRule::kPaper ? "paper" : "surrounded",
                   li.visibility_margin_m,
-                  li.neighbourhood_half_width_px, li.neighbourhood_half_height_px, li.min_depth_m,
+                  li.neighbourhood_half_width_px, li.neighbourhood_half_height_px,
+                  li.visibility_margin_per_m, li.min_depth_m,
                   config.image.compensate_ego_motion));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);

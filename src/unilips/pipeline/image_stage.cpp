@@ -46,9 +46,17 @@ ImageStageResult runImageStage(const io::Sequence& seq,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const Progress& progress,
                                const std::filesystem::path& seg2d_dir) {
+  const auto source = makeLabelSource(config.labels, seq);
+  return runImageStage(seq, scans, T_world_scan, config, source.get(), progress, seg2d_dir);
+}
+
+ImageStageResult runImageStage(const io::Sequence& seq,
+                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                               const std::vector<Eigen::Isometry3d>& T_world_scan,
+                               const ImageStageConfig& config, const LabelSource* source,
+                               const Progress& progress, const std::filesystem::path& seg2d_dir) {
   const auto start = std::chrono::steady_clock::now();
   ImageStageResult r;
-  const auto source = makeLabelSource(config.labels, seq);
   if (!source) return r;
   r.ran = true;
   r.source = source->describe();

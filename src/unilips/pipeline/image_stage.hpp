@@ -54,5 +54,13 @@ ImageStageResult runImageStage(const io::Sequence& seq,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const Progress& progress = {},
                                const std::filesystem::path& seg2d_dir = {});
+// The same with a source made beforehand (makeLabelSource), e.g. to fail on a bad model before
+// the LiDAR branch runs; nullptr = stage skipped.
+ImageStageResult runImageStage(const io::Sequence& seq,
+                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                               const std::vector<Eigen::Isometry3d>& T_world_scan,
+                               const ImageStageConfig& config, const LabelSource* source,
+                               const Progress& progress = {},
+                               const std::filesystem::path& seg2d_dir = {});
 
 }  // namespace unilips::pipeline

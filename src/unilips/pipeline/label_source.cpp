@@ -76,9 +76,15 @@ std::unique_ptr<LabelSource> makeLabelSource(const LabelSourceConfig& config,
         config.table.empty() ? core::LabelTable::semanticKitti() : io::readLabelTable(config.table);
     return std::make_unique<FolderLabelSource>(folder, std::move(table), seq);
   }
-  if (config.source == "ensemble")
+  if (config.source == "ensemble") {
+    const auto& f = config.ensemble_files;
+    if (f.mask_generator.empty() || f.closed_set.empty() || f.vocabulary.empty())
+      throw std::invalid_argument(
+          "labels2d.source is ensemble but the config's fseg: section does not name "
+          "mask_generator, closed_set and vocabulary (see config/default.yaml, docs/fseg.md)");
     return std::make_unique<EnsembleLabelSource>(
         fseg::loadEnsemble(config.ensemble_files, config.ensemble), seq);
+  }
   throw std::invalid_argument("labels2d.source: unknown source '" + config.source +
                               "' (auto, folder, simulator, ensemble or none)");
 }

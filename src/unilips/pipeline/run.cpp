@@ -38,9 +38,20 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                              ": exists and is not a unilips run; refusing to replace it");
   const auto seq = io::openSequence(input);
   if (seq->numFrames() == 0) throw std::runtime_error(input.string() + ": no LiDAR frames");
+  // Label maps first: a bad model file or folder fails before the LiDAR branch runs.
+  const auto label_source = makeLabelSource(config.image.labels, *seq);
   const fs::path tmp = io::partialPath(out);
   fs::remove_all(tmp);
   fs::create_directories(tmp);
+  // A run that fails leaves no half-written folder behind.
+  struct RemoveOnFailure {
+    const fs::path& dir;
+    bool done = false;
+    ~RemoveOnFailure() {
+      std::error_code ec;
+      if (!done) fs::remove_all(dir, ec);
+    }
+  } guard{tmp};
 
   LidarBranchResult lidar = runLidarBranch(*seq, config.lidar, progress, true);
   io::writeKittiPoses(tmp / "poses" / "odometry.txt", lidar.poses);
@@ -63,8 +74,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   io::writePly(tmp / "map" / "static.ply", mapped.map.points,
                {io::PlyField{"observations", {}, observations}});
   const ImageStageResult lifted =
-      runImageStage(*seq, lidar.deskewed, mapped.refined.T_world_scan, config.image, progress,
-                    tmp / "seg2d");
+      runImageStage(*seq, lidar.deskewed, mapped.refined.T_world_scan, config.image,
+                    label_source.get(), progress, tmp / "seg2d");
   if (lifted.ran)
     for (std::size_t i = 0; i < seq->numFrames(); ++i)
       io::writeLabels(tmp / "lifted" / (seq->frameName(i) + ".label"),
@@ -109,6 +120,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                   config.image.compensate_ego_motion));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);
+  guard.done = true;
   return summary;
 }
 

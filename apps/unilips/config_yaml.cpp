@@ -62,7 +62,8 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
       {{"mask_generator", [&](const YAML::Node& n) { ef.mask_generator = path(n); }},
        {"closed_set",
         [&](const YAML::Node& n) {
-          if (!n.IsSequence()) throw std::invalid_argument("must be a list of {model, label_table}");
+          if (!n.IsSequence())
+            throw std::invalid_argument("must be a list of {model, label_table}");
           ef.closed_set.clear();
           for (const auto& e : n) {
             if (!e.IsMap() || !e["model"] || !e["label_table"])
@@ -85,26 +86,27 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
        {"min_mask_pixels", [&](const YAML::Node& n) { ec.min_mask_pixels = n.as<int>(); }},
        {"num_threads", [&](const YAML::Node& n) { ec.num_threads = n.as<int>(); }}});
   auto& li = c.image.lifting;
-  applySection(
-      file, root, "lifting",
-      {{"occlusion_mask", [&](const YAML::Node& n) { li.occlusion_mask = n.as<bool>(); }},
-       {"visibility_rule",
-        [&](const YAML::Node& n) {
-          const auto v = n.as<std::string>();
-          if (v != "paper" && v != "surrounded")
-            throw std::invalid_argument("'" + v + "' is not paper or surrounded");
-          li.rule = v == "paper" ? image::VisibilityRule::kPaper : image::VisibilityRule::kSurrounded;
-        }},
-       {"visibility_margin_m", [&](const YAML::Node& n) { li.visibility_margin_m = n.as<double>(); }},
-       {"visibility_margin_per_m",
-        [&](const YAML::Node& n) { li.visibility_margin_per_m = n.as<double>(); }},
-       {"neighbourhood_half_width_px",
-        [&](const YAML::Node& n) { li.neighbourhood_half_width_px = n.as<int>(); }},
-       {"neighbourhood_half_height_px",
-        [&](const YAML::Node& n) { li.neighbourhood_half_height_px = n.as<int>(); }},
-       {"min_depth_m", [&](const YAML::Node& n) { li.min_depth_m = n.as<double>(); }},
-       {"compensate_ego_motion",
-        [&](const YAML::Node& n) { c.image.compensate_ego_motion = n.as<bool>(); }}});
+  applySection(file, root, "lifting",
+               {{"occlusion_mask", [&](const YAML::Node& n) { li.occlusion_mask = n.as<bool>(); }},
+                {"visibility_rule",
+                 [&](const YAML::Node& n) {
+                   const auto v = n.as<std::string>();
+                   if (v != "paper" && v != "surrounded")
+                     throw std::invalid_argument("'" + v + "' is not paper or surrounded");
+                   li.rule = v == "paper" ? image::VisibilityRule::kPaper
+                                          : image::VisibilityRule::kSurrounded;
+                 }},
+                {"visibility_margin_m",
+                 [&](const YAML::Node& n) { li.visibility_margin_m = n.as<double>(); }},
+                {"visibility_margin_per_m",
+                 [&](const YAML::Node& n) { li.visibility_margin_per_m = n.as<double>(); }},
+                {"neighbourhood_half_width_px",
+                 [&](const YAML::Node& n) { li.neighbourhood_half_width_px = n.as<int>(); }},
+                {"neighbourhood_half_height_px",
+                 [&](const YAML::Node& n) { li.neighbourhood_half_height_px = n.as<int>(); }},
+                {"min_depth_m", [&](const YAML::Node& n) { li.min_depth_m = n.as<double>(); }},
+                {"compensate_ego_motion",
+                 [&](const YAML::Node& n) { c.image.compensate_ego_motion = n.as<bool>(); }}});
   if (li.neighbourhood_half_width_px < 0 || li.neighbourhood_half_height_px < 0)
     throw io::InputError(file, "lifting.neighbourhood_half_*_px must be >= 0");
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Reads sections of a unilips YAML config (config/default.yaml documents every key): `simulate:`
-// into a SimConfig; `labels2d:`, `fseg:` and `lifting:` into a RunConfig (relative paths are taken from
-// the config file's folder). Unknown keys and wrong types are errors naming the file and key.
+// into a SimConfig; `labels2d:`, `fseg:` and `lifting:` into a RunConfig (relative paths are taken
+// from the config file's folder). Unknown keys and wrong types are errors naming the file and key.
 #include <filesystem>
 
 #include "unilips/pipeline/run.hpp"

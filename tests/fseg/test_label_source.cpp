@@ -56,9 +56,9 @@ def forward(self, x: Tensor) -> Tensor:
   for (std::size_t i = 0; i < seq->numFrames(); ++i) {
     const cv::Mat map = io::readLabelPng(dir / "seg2d/image_02" / (seq->frameName(i) + ".png"));
     ASSERT_EQ(map.cols, cam.width);
-    EXPECT_EQ(map.at<uint16_t>(10, 600), 50);               // building
-    EXPECT_EQ(map.at<uint16_t>(cam.height - 5, 600), 40);   // road
-    EXPECT_EQ(map.at<uint16_t>(cam.height - 5, 10), 40);    // in the mask: its majority wins
+    EXPECT_EQ(map.at<uint16_t>(10, 600), 50);              // building
+    EXPECT_EQ(map.at<uint16_t>(cam.height - 5, 600), 40);  // road
+    EXPECT_EQ(map.at<uint16_t>(cam.height - 5, 10), 40);   // in the mask: its majority wins
     std::size_t labelled = 0;
     const Eigen::Isometry3d T = pipeline::exposureFromScan(*seq, 0, i, poses);
     for (std::size_t k = 0; k < scans[i].size(); ++k) {
@@ -66,7 +66,8 @@ def forward(self, x: Tensor) -> Tensor:
       ++labelled;
       const auto px = cam.project(T * scans[i][k].cast<double>(), 0.5);
       ASSERT_TRUE(px.has_value());
-      ASSERT_EQ(r.lifted[i][k], px->v < cam.height / 2 ? 50 : 40) << "frame " << i << " point " << k;
+      ASSERT_EQ(r.lifted[i][k], px->v < cam.height / 2 ? 50 : 40)
+          << "frame " << i << " point " << k;
     }
     EXPECT_GT(labelled, 10000u);
   }

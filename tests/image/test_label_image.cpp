@@ -67,8 +67,9 @@ TEST(LabelTableFile, ErrorsNameTheFileAndTheEntry) {
     EXPECT_NE(std::string(e.what()).find("classes[1]"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("flying-saucer"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(io::readLabelTable(writeTemp("dup.yaml", "classes:\n  - {id: 0, semantickitti: 40}\n"
-                                                        "  - {id: 0, semantickitti: 10}\n")),
+  EXPECT_THROW(io::readLabelTable(writeTemp("dup.yaml",
+                                            "classes:\n  - {id: 0, semantickitti: 40}\n"
+                                            "  - {id: 0, semantickitti: 10}\n")),
                io::InputError);
   EXPECT_THROW(io::readLabelTable(writeTemp("nolist.yaml", "name: x\n")), io::InputError);
   EXPECT_THROW(io::readLabelTable(fs::temp_directory_path() / "no_such_table.yaml"),

@@ -59,8 +59,8 @@ TEST(Lifting, HiddenWallPointsAreDroppedAndVisibleOnesLabelled) {
   config.neighbourhood_half_width_px = config.neighbourhood_half_height_px = 2;
   config.visibility_margin_per_m = 0;
   const LiftResult r = lift(s.points, {{&cam, s.labels, Eigen::Isometry3d::Identity()}}, config);
-  const cv::Rect inner(273, 193, 95, 95);     // silhouette shrunk by more than the window
-  const cv::Rect outer(267, 187, 107, 107);   // grown by more than the window
+  const cv::Rect inner(273, 193, 95, 95);    // silhouette shrunk by more than the window
+  const cv::Rect outer(267, 187, 107, 107);  // grown by more than the window
   int hidden = 0, hidden_dropped = 0, clear = 0, clear_right = 0;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     const cv::Point px = pixelOf(s.points[i], cam);
@@ -82,8 +82,8 @@ TEST(Lifting, HiddenWallPointsAreDroppedAndVisibleOnesLabelled) {
   ASSERT_GT(hidden, 500);
   EXPECT_EQ(hidden_dropped, hidden);
   EXPECT_EQ(clear_right, clear);
-  EXPECT_EQ(r.occluded, static_cast<std::size_t>(std::count(r.view.begin(), r.view.end(),
-                                                            PointView::kOccluded)));
+  EXPECT_EQ(r.occluded, static_cast<std::size_t>(
+                            std::count(r.view.begin(), r.view.end(), PointView::kOccluded)));
   EXPECT_GE(r.occluded, static_cast<std::size_t>(hidden));
 
   // Without the mask the hidden wall points take the box's label: the error the mask prevents.
@@ -156,14 +156,14 @@ TEST(Lifting, MatchesBruteForceVisibilityRules) {
                 << "point " << i << " rule " << int(rule) << " w " << w << " h " << h;
           }
         }
-  EXPECT_GT(occluded, checked / 20);  // the random scene has plenty of hidden points ...
+  EXPECT_GT(occluded, checked / 20);            // the random scene has plenty of hidden points ...
   EXPECT_GT(checked - occluded, checked / 20);  // ... and of visible ones
 }
 
 // A flat road seen from 1.7 m with LiDAR-like rows 0.3 deg apart (~4 px in the image): each
-// point's row below is more than 0.5 m nearer from ~13 m on. The paper's rule with a window reaching the next row
-// drops such points although nothing covers them; the surrounded rule keeps them all, and still
-// drops the road behind a pole.
+// point's row below is more than 0.5 m nearer from ~13 m on. The paper's rule with a window
+// reaching the next row drops such points although nothing covers them; the surrounded rule keeps
+// them all, and still drops the road behind a pole.
 TEST(Lifting, SurroundedRuleKeepsGrazingSurfacesAndDropsCoveredPoints) {
   const core::Camera cam = testCamera(1242, 375, 721);
   std::vector<Eigen::Vector3f> pts;
@@ -248,7 +248,7 @@ TEST(Lifting, OccludedInOneViewVisibleInAnotherIsVisible) {
 TEST(Lifting, EgoMotionToTheExposureMovesTheProjection) {
   const core::Camera cam = testCamera();
   cv::Mat labels(480, 640, CV_16UC1, cv::Scalar(50));
-  labels.colRange(320, 640).setTo(40);  // right half road
+  labels.colRange(320, 640).setTo(40);                        // right half road
   const std::vector<Eigen::Vector3f> pts = {{-0.1f, 0, 10}};  // u = 315: building
   EXPECT_EQ(lift(pts, {{&cam, labels, Eigen::Isometry3d::Identity()}}).labels[0], 50);
   // Between the scan time and the exposure the ego moved 0.3 m to the left: the point is now

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 
 #include "unilips/eval/semantic.hpp"
 #include "unilips/io/error.hpp"
@@ -79,9 +80,10 @@ Scored liftAndScore(const Drive& d, const pipeline::ImageStageConfig& config) {
       s.hidden += gt > 0 && gt < px->depth - 0.3;
     }
   }
-  std::printf("lifted mIoU %.2f with the mask, %.2f without; %zu of %zu dropped, %.1f %% of them "
-              "hidden in the ground truth\n",
-              s.miou_with, s.miou_without, s.dropped, s.inside, s.hiddenPct());
+  std::printf(
+      "lifted mIoU %.2f with the mask, %.2f without; %zu of %zu dropped, %.1f %% of them "
+      "hidden in the ground truth\n",
+      s.miou_with, s.miou_without, s.dropped, s.inside, s.hiddenPct());
   return s;
 }
 
@@ -120,4 +122,52 @@ TEST(ImageStage, NoLabelSourceSkipsTheStage) {
   config.labels.source = "magic";
   EXPECT_THROW(pipeline::runImageStage(*seq, {}, *seq->referencePoses(), config),
                std::invalid_argument);
+}
+
+// Label maps from another tool in another label space: 8-bit Cityscapes train ids, mapped by
+// the shipped table. A map of the wrong size is an error naming the file.
+TEST(ImageStage, FolderSourceMapsForeignLabelSpaces) {
+  const Drive& d = simulatedDrive();
+  const auto seq = io::openSequence(d.dir);
+  const auto poses = *seq->referencePoses();
+  const fs::path folder = d.dir.string() + "_cityscapes";
+  fs::create_directories(folder / "image_02");
+  const core::Camera& cam = seq->cameras()[0];
+  for (std::size_t i = 0; i < 2; ++i) {
+    cv::Mat ids(cam.height, cam.width, CV_8UC1, cv::Scalar(13));  // Cityscapes "car"
+    ids.rowRange(0, cam.height / 2).setTo(8);                     // "vegetation"
+    cv::imwrite((folder / "image_02" / (seq->frameName(i) + ".png")).string(), ids);
+  }
+  std::vector<std::vector<Eigen::Vector3f>> scans;
+  for (std::size_t i = 0; i < seq->numFrames(); ++i)
+    scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
+  pipeline::ImageStageConfig config;
+  config.labels.source = "folder";
+  config.labels.folder = folder;
+  config.labels.table = fs::path(UNILIPS_CONFIG_DIR) / "label_tables/cityscapes.yaml";
+  const auto r = pipeline::runImageStage(*seq, scans, poses, config);
+  ASSERT_TRUE(r.ran);
+  EXPECT_EQ(r.frames_without_maps, seq->numFrames() - 2);  // only two frames have maps
+  std::size_t labelled = 0;
+  for (std::size_t i = 0; i < seq->numFrames(); ++i) {
+    const Eigen::Isometry3d T = pipeline::exposureFromScan(*seq, 0, i, poses);
+    for (std::size_t k = 0; k < scans[i].size(); ++k) {
+      if (!r.lifted[i][k]) continue;
+      ASSERT_LT(i, 2u);
+      const auto px = cam.project(T * scans[i][k].cast<double>(), 0.5);
+      ASSERT_TRUE(px.has_value());
+      ASSERT_EQ(r.lifted[i][k], px->v < cam.height / 2 ? 70 : 10);
+      ++labelled;
+    }
+  }
+  EXPECT_GT(labelled, 20000u);
+
+  cv::imwrite((folder / "image_02" / (seq->frameName(0) + ".png")).string(),
+              cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
+  try {
+    pipeline::runImageStage(*seq, scans, poses, config);
+    FAIL() << "expected InputError";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.path(), folder / "image_02" / (seq->frameName(0) + ".png"));
+  }
 }

@@ -10,8 +10,8 @@ namespace unilips::core {
 LabelTable::LabelTable(std::string name, std::vector<LabelTableEntry> entries, uint16_t fallback)
     : name_(std::move(name)), entries_(std::move(entries)), fallback_(fallback) {
   if (fallback_ != 0 && !isKnownLabel(fallback_))
-    throw std::invalid_argument("label table " + name_ + ": fallback " +
-                                std::to_string(fallback_) + " is not a SemanticKITTI id");
+    throw std::invalid_argument("label table " + name_ + ": fallback " + std::to_string(fallback_) +
+                                " is not a SemanticKITTI id");
   uint32_t max_id = 0;
   for (const auto& e : entries_) {
     if (e.source_id > 0xFFFFu)

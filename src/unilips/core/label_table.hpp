@@ -10,8 +10,8 @@
 namespace unilips::core {
 
 struct LabelTableEntry {
-  uint32_t source_id = 0;    // class id in the source label space
-  std::string name;          // class name in the source label space
+  uint32_t source_id = 0;      // class id in the source label space
+  std::string name;            // class name in the source label space
   uint16_t semantickitti = 0;  // SemanticKITTI id it maps to (0 = unlabelled)
 };
 

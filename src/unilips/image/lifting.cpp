@@ -19,8 +19,7 @@ struct Projection {
 Projection project(const std::vector<Eigen::Vector3f>& points, const CameraView& view,
                    double min_depth_m) {
   const core::Camera& cam = *view.camera;
-  const Eigen::Matrix<double, 3, 4> M =
-      cam.P * (cam.T_cam_lidar * view.T_exposure_scan).matrix();
+  const Eigen::Matrix<double, 3, 4> M = cam.P * (cam.T_cam_lidar * view.T_exposure_scan).matrix();
   Projection out;
   out.point.reserve(points.size() / 4);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -68,11 +67,11 @@ Occluders occluders(const cv::Mat& D, int w, int h, VisibilityRule rule) {
   // columns away) do not cover it.
   const int cols = std::min(w, 1), rows = std::min(h, 1);
   if (h > 0)
-    o.groups.push_back({part({w - cols, 0, 2 * cols + 1, h}),
-                        part({w - cols, h + 1, 2 * cols + 1, h})});
+    o.groups.push_back(
+        {part({w - cols, 0, 2 * cols + 1, h}), part({w - cols, h + 1, 2 * cols + 1, h})});
   if (w > 0)
-    o.groups.push_back({part({0, h - rows, w, 2 * rows + 1}),
-                        part({w + 1, h - rows, w, 2 * rows + 1})});
+    o.groups.push_back(
+        {part({0, h - rows, w, 2 * rows + 1}), part({w + 1, h - rows, w, 2 * rows + 1})});
   return o;
 }
 
@@ -130,9 +129,8 @@ LiftResult lift(const std::vector<Eigen::Vector3f>& points, const std::vector<Ca
     for (std::size_t k = 0; k < p.point.size(); ++k) {
       const int i = p.point[k];
       const cv::Point& px = p.pixel[k];
-      const bool visible =
-          !config.occlusion_mask ||
-          !hidden(occ, px, p.depth[k], margin + p.depth[k] * margin_per_m);
+      const bool visible = !config.occlusion_mask ||
+                           !hidden(occ, px, p.depth[k], margin + p.depth[k] * margin_per_m);
       if (!visible) {
         if (r.view[i] == PointView::kOutside) r.view[i] = PointView::kOccluded;
         continue;

@@ -33,12 +33,12 @@ enum class VisibilityRule {
 };
 
 struct LiftingConfig {
-  bool occlusion_mask = true;         // false: every projected point takes its pixel's label
+  bool occlusion_mask = true;  // false: every projected point takes its pixel's label
   // Default ours: on the simulated test drive the paper's rule (5 x 5 window) drops 2.7 % of
   // the points in view, of which 39 % are truly hidden; `surrounded` drops 0.6 %, 83 % truly
   // hidden. Both raise the lifted mIoU (BENCHMARK.md, "Lifting").
   VisibilityRule rule = VisibilityRule::kSurrounded;
-  double visibility_margin_m = 0.5;   // the paper's 0.5 m
+  double visibility_margin_m = 0.5;  // the paper's 0.5 m
   // Ours: the margin grows with the point's depth d, margin + d * margin_per_m (0 = the paper's
   // constant margin); at long range the LiDAR's samples are too sparse to tell a gap in an
   // occluder from a covered point.

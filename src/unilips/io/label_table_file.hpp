@@ -2,7 +2,7 @@
 // Label tables as YAML (config/label_tables/*.yaml):
 //
 //   name: cityscapes          # the source label space
-//   fallback: 0               # SemanticKITTI id for source ids absent from the table (0 = unlabelled)
+//   fallback: 0               # target of source ids absent from the table (0 = unlabelled)
 //   classes:                  # one entry per source class
 //     - {id: 0, name: road, semantickitti: 40}
 //

@@ -35,7 +35,8 @@ image::LiftResult liftFrame(const io::Sequence& seq, std::size_t frame,
   for (std::size_t c = 0; c < label_maps.size() && c < seq.cameras().size(); ++c) {
     if (label_maps[c].empty()) continue;
     image::CameraView v{&seq.cameras()[c], label_maps[c], Eigen::Isometry3d::Identity()};
-    if (config.compensate_ego_motion) v.T_exposure_scan = exposureFromScan(seq, c, frame, T_world_scan);
+    if (config.compensate_ego_motion)
+      v.T_exposure_scan = exposureFromScan(seq, c, frame, T_world_scan);
     views.push_back(std::move(v));
   }
   return image::lift(points, views, config.lifting);
@@ -97,7 +98,8 @@ ImageStageResult runImageStage(const io::Sequence& seq,
         r.with_mask.add(lifted.labels[k], truth);
         r.without_mask.add(raw.labels[k], truth);
       }
-      eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
+      eval_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
     }
     r.lifted[i] = lifted.labels;
   }

@@ -25,12 +25,12 @@ struct ImageStageConfig {
 };
 
 struct ImageStageResult {
-  bool ran = false;                          // false: no label source (stage skipped)
-  std::string source;                        // LabelSource::describe()
+  bool ran = false;                           // false: no label source (stage skipped)
+  std::string source;                         // LabelSource::describe()
   std::vector<std::vector<uint16_t>> lifted;  // per frame, per point (0 = no label)
   std::size_t points_inside = 0, points_occluded = 0, points_labelled = 0;
-  std::size_t frames_without_maps = 0;  // frames where no camera had a label map
-  bool has_scores = false;              // the log has per-point ground truth
+  std::size_t frames_without_maps = 0;            // frames where no camera had a label map
+  bool has_scores = false;                        // the log has per-point ground truth
   eval::ConfusionMatrix with_mask, without_mask;  // over points inside the camera view
   double lifting_s = 0;  // wall time, label-map reading included, scoring excluded
 };

@@ -22,9 +22,9 @@
 namespace unilips::pipeline {
 
 struct LabelSourceConfig {
-  std::string source = "auto";   // auto | folder | ensemble | simulator | none
-  std::filesystem::path folder;  // folder source (the CLI resolves it from the config file)
-  std::filesystem::path table;   // its label table YAML (empty: SemanticKITTI ids)
+  std::string source = "auto";         // auto | folder | ensemble | simulator | none
+  std::filesystem::path folder;        // folder source (the CLI resolves it from the config file)
+  std::filesystem::path table;         // its label table YAML (empty: SemanticKITTI ids)
   fseg::EnsembleFiles ensemble_files;  // ensemble source: the models, tables, vocabulary
   fseg::EnsembleConfig ensemble;       // ... and its parameters
 };

@@ -101,23 +101,22 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   const auto& li = config.image.lifting;
   io::writeTextAtomic(
       tmp / "run.yaml",
-      fmt::format("# unilips run: resolved configuration\nversion: 0.1.0\ninput: {}\n"
-                  "odometry:\n  max_range_m: {}\n  min_range_m: {}\n  voxel_m: {}\n"
-                  "  ground_as_plane: {}\n  use_imu: {}\nmos:\n  window: {}\n"
-                  "  free_space_margin_m: {}\n  min_conflicts: {}\n"
-                  "labels2d:\n  source: {}\n  folder: {}\n  table: {}\n"
-                  "lifting:\n  occlusion_mask: {}\n  visibility_rule: {}\n  visibility_margin_m: {}\n"
-                  "  neighbourhood_half_width_px: {}\n  neighbourhood_half_height_px: {}\n"
-                  "  visibility_margin_per_m: {}\n  min_depth_m: {}\n  compensate_ego_motion: {}\n",
-                  fs::absolute(input).string(), o.max_range_m, o.min_range_m, o.voxel_m,
-                  o.ground_as_plane, config.lidar.use_imu, m.window, m.free_space_margin_m,
-                  m.min_conflicts, config.image.labels.source, config.image.labels.folder.string(),
-                  config.image.labels.table.string(), li.occlusion_mask,
-                  li.rule == image::VisibilityRule::kPaper ? "paper" : "surrounded",
-                  li.visibility_margin_m,
-                  li.neighbourhood_half_width_px, li.neighbourhood_half_height_px,
-                  li.visibility_margin_per_m, li.min_depth_m,
-                  config.image.compensate_ego_motion));
+      fmt::format(
+          "# unilips run: resolved configuration\nversion: 0.1.0\ninput: {}\n"
+          "odometry:\n  max_range_m: {}\n  min_range_m: {}\n  voxel_m: {}\n"
+          "  ground_as_plane: {}\n  use_imu: {}\nmos:\n  window: {}\n"
+          "  free_space_margin_m: {}\n  min_conflicts: {}\n"
+          "labels2d:\n  source: {}\n  folder: {}\n  table: {}\n"
+          "lifting:\n  occlusion_mask: {}\n  visibility_rule: {}\n  visibility_margin_m: {}\n"
+          "  neighbourhood_half_width_px: {}\n  neighbourhood_half_height_px: {}\n"
+          "  visibility_margin_per_m: {}\n  min_depth_m: {}\n  compensate_ego_motion: {}\n",
+          fs::absolute(input).string(), o.max_range_m, o.min_range_m, o.voxel_m, o.ground_as_plane,
+          config.lidar.use_imu, m.window, m.free_space_margin_m, m.min_conflicts,
+          config.image.labels.source, config.image.labels.folder.string(),
+          config.image.labels.table.string(), li.occlusion_mask,
+          li.rule == image::VisibilityRule::kPaper ? "paper" : "surrounded", li.visibility_margin_m,
+          li.neighbourhood_half_width_px, li.neighbourhood_half_height_px,
+          li.visibility_margin_per_m, li.min_depth_m, config.image.compensate_ego_motion));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);
   guard.done = true;

@@ -1,4 +1,4 @@
-# Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping, image, fseg
+# Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping, image, fseg, fusion
 # <- pipeline <- apps. fseg is the only library that links LibTorch (and its headers never
 # include LibTorch's).
 add_subdirectory(core)
@@ -11,3 +11,4 @@ add_subdirectory(pipeline)
 add_subdirectory(mapping)
 add_subdirectory(image)
 add_subdirectory(fseg)
+add_subdirectory(fusion)

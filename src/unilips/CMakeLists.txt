@@ -1,5 +1,5 @@
-# Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping, image, fseg, fusion
-# <- pipeline <- apps. fseg is the only library that links LibTorch (and its headers never
+# Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping, image, fseg,
+# fusion <- pipeline <- apps. fseg is the only library that links LibTorch (and its headers never
 # include LibTorch's).
 add_subdirectory(core)
 add_subdirectory(eval)

@@ -1,0 +1,1 @@
+# fusion (filled in by the fusion library)

@@ -1,1 +1,3 @@
-unilips_module(eval SOURCES semantic.cpp odometry.cpp mos.cpp dynamic_map.cpp DEPS unilips::core opencv::core)
+unilips_module(eval
+  SOURCES semantic.cpp semantic_reductions.cpp odometry.cpp mos.cpp dynamic_map.cpp
+  DEPS unilips::core opencv::core)

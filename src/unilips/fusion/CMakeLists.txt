@@ -1,1 +1,4 @@
-# fusion (filled in by the fusion library)
+unilips_module(fusion
+  SOURCES map_index.cpp accumulation.cpp propagation.cpp
+  DEPS unilips::core
+  PRIVATE_DEPS TBB::tbb)

@@ -1,0 +1,95 @@
+#include "unilips/fusion/propagation.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "unilips/fusion/accumulation.hpp"
+#include "unilips/fusion/map_index.hpp"
+
+namespace unilips::fusion {
+namespace {
+
+struct Score {
+  uint16_t label;
+  float s;
+};
+
+// argmax_l S_l of Algorithm 1 (ties: smaller label); `fallback` when N_i is empty.
+uint16_t argmaxOf(const std::vector<Score>& scores, uint16_t fallback) {
+  if (scores.empty()) return fallback;
+  Score best = scores[0];
+  for (std::size_t k = 1; k < scores.size(); ++k)
+    if (scores[k].s > best.s || (scores[k].s == best.s && scores[k].label < best.label))
+      best = scores[k];
+  return best.label;
+}
+
+// One cell of the grid: every point in it against the points of the 27 cells around it.
+void propagateCell(const MapIndex& index, std::size_t cell, const std::vector<uint16_t>& slot_label,
+                   float r2, float inv_two_sigma2, std::vector<uint16_t>& out,
+                   std::vector<std::pair<uint32_t, uint32_t>>& ranges, std::vector<Score>& scores) {
+  index.neighbourCells(cell, ranges);
+  const auto& pts = index.sortedPoints();
+  const auto [begin, end] = index.cellSlots(cell);
+  for (uint32_t s = begin; s < end; ++s) {
+    const Eigen::Vector3f& p = pts[s];
+    scores.clear();
+    for (const auto& [b, e] : ranges)
+      for (uint32_t t = b; t < e; ++t) {
+        const uint16_t l = slot_label[t];
+        if (isNoLabel(l)) continue;
+        const float d2 = (pts[t] - p).squaredNorm();
+        if (d2 > r2) continue;
+        const float w = std::exp(-d2 * inv_two_sigma2);  // w_ij
+        std::size_t k = 0;
+        while (k < scores.size() && scores[k].label != l) ++k;
+        if (k == scores.size())
+          scores.push_back({l, w});
+        else
+          scores[k].s += w;  // S_l
+      }
+    const auto i = static_cast<std::size_t>(index.sortedToOriginal()[s]);
+    out[i] = argmaxOf(scores, slot_label[s]);
+  }
+}
+
+}  // namespace
+
+std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points,
+                                const std::vector<uint16_t>& labels,
+                                const PropagationConfig& config) {
+  if (points.size() != labels.size())
+    throw std::invalid_argument("propagate: " + std::to_string(labels.size()) + " labels for " +
+                                std::to_string(points.size()) + " points");
+  if (!(config.radius_m > 0.0)) throw std::invalid_argument("propagate: radius_m must be > 0");
+  const auto r = static_cast<float>(config.radius_m);
+  const float sigma = 0.5f * r;
+  const float r2 = r * r, inv_two_sigma2 = 1.f / (2.f * sigma * sigma);
+  // Cells a hair larger than r: every neighbour within r is in the 27 cells around a point
+  // even under float rounding of the cell coordinates.
+  const MapIndex index(points, r * (1.f + 1e-4f));
+  std::vector<uint16_t> slot_label(points.size());
+  for (std::size_t s = 0; s < points.size(); ++s)
+    slot_label[s] = labels[static_cast<std::size_t>(index.sortedToOriginal()[s])];
+  std::vector<uint16_t> out(points.size());
+  tbb::task_arena arena(config.num_threads > 0 ? config.num_threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, index.numCells(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        std::vector<std::pair<uint32_t, uint32_t>> ranges;
+                        std::vector<Score> scores;
+                        ranges.reserve(27);
+                        for (std::size_t c = range.begin(); c != range.end(); ++c)
+                          propagateCell(index, c, slot_label, r2, inv_two_sigma2, out, ranges,
+                                        scores);
+                      });
+  });
+  return out;
+}
+
+}  // namespace unilips::fusion

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "unilips/fusion/map_index.hpp"
+
+using unilips::fusion::MapIndex;
+
+namespace {
+
+std::vector<Eigen::Vector3f> randomCloud(int n, float half, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-half, half);
+  std::vector<Eigen::Vector3f> pts(static_cast<std::size_t>(n));
+  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+  return pts;
+}
+
+// The reference: smallest squared distance, then smallest index, within max_dist.
+int bruteNearest(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& q, float max_d) {
+  int best = -1;
+  float best_d2 = max_d * max_d;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const float d2 = (pts[i] - q).squaredNorm();
+    if (d2 < best_d2 || (d2 == best_d2 && best < 0)) {
+      best = static_cast<int>(i);
+      best_d2 = d2;
+    }
+  }
+  return best;
+}
+
+std::vector<int> bruteRadius(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& q,
+                             float r) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if ((pts[i] - q).squaredNorm() <= r * r) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+}  // namespace
+
+// nearest() equals brute force for radii below, at and far above the cell size, unbounded,
+// and for queries far outside the cloud.
+TEST(MapIndex, NearestMatchesBruteForce) {
+  const auto pts = randomCloud(20000, 5.f, 1);
+  const MapIndex index(pts, 0.3f);
+  auto queries = randomCloud(400, 6.f, 2);
+  queries.push_back({40.f, -3.f, 1.f});
+  queries.push_back({-1000.f, 500.f, 2000.f});
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float max_d : {0.05f, 0.1f, 0.3f, 0.45f, 1.f, 3.f, inf}) {
+    for (const auto& q : queries) {
+      float d2 = -1.f;
+      const int got = index.nearest(q, max_d, &d2);
+      ASSERT_EQ(got, bruteNearest(pts, q, max_d)) << "max_d " << max_d;
+      if (got >= 0) {
+        EXPECT_EQ(d2, (pts[static_cast<std::size_t>(got)] - q).squaredNorm());
+      }
+    }
+  }
+  EXPECT_EQ(index.size(), pts.size());
+}
+
+TEST(MapIndex, RadiusMatchesBruteForce) {
+  const auto pts = randomCloud(20000, 5.f, 3);
+  const MapIndex index(pts, 0.2f);
+  const auto queries = randomCloud(300, 5.5f, 4);
+  std::vector<int> got;
+  for (const float r : {0.f, 0.1f, 0.2f, 0.35f, 0.9f})
+    for (const auto& q : queries) {
+      index.radius(q, r, got);
+      ASSERT_EQ(got, bruteRadius(pts, q, r)) << "r " << r;
+    }
+  // A query point that is itself in the cloud finds itself at distance 0.
+  index.radius(pts[17], 0.f, got);
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got.front(), 17);
+}
+
+// Equal distances: the smaller index; distance exactly max_dist counts as within.
+TEST(MapIndex, TiesAndBoundary) {
+  const std::vector<Eigen::Vector3f> pts = {{1.f, 0.f, 0.f}, {-1.f, 0.f, 0.f}, {1.f, 0.f, 0.f}};
+  const MapIndex index(pts, 0.3f);
+  EXPECT_EQ(index.nearest({0.f, 0.f, 0.f}, 1.f), 0);
+  EXPECT_EQ(index.nearest({0.f, 0.f, 0.f}, 0.999f), -1);
+  EXPECT_EQ(index.nearest({1.f, 0.f, 0.f}, 0.f), 0);  // duplicates 0 and 2
+  EXPECT_EQ(index.nearest({-0.5f, 0.f, 0.f}, 10.f), 1);
+  std::vector<int> got;
+  index.radius({1.f, 0.f, 0.f}, 0.f, got);
+  EXPECT_EQ(got, (std::vector<int>{0, 2}));
+}
+
+TEST(MapIndex, EmptyInvalidAndGridAccess) {
+  const MapIndex empty(std::vector<Eigen::Vector3f>{});
+  EXPECT_EQ(empty.nearest({0.f, 0.f, 0.f}, 100.f), -1);
+  std::vector<int> got{1, 2};
+  empty.radius({0.f, 0.f, 0.f}, 1.f, got);
+  EXPECT_TRUE(got.empty());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(MapIndex({{nan, 0.f, 0.f}}), std::invalid_argument);
+  EXPECT_THROW(MapIndex({{0.f, 0.f, 0.f}}, 0.f), std::invalid_argument);
+  EXPECT_THROW(MapIndex({{1e7f, 0.f, 0.f}}, 0.1f), std::invalid_argument);
+  const MapIndex one({{0.f, 0.f, 0.f}});
+  EXPECT_EQ(one.nearest({nan, 0.f, 0.f}, 1.f), -1);
+  EXPECT_EQ(one.nearest({0.f, 0.f, 0.f}, -1.f), -1);
+
+  // Cell slots partition the points; neighbour cells include the cell itself.
+  const auto pts = randomCloud(2000, 2.f, 5);
+  const MapIndex index(pts, 0.5f);
+  std::size_t total = 0;
+  std::vector<std::pair<uint32_t, uint32_t>> ranges;
+  for (std::size_t c = 0; c < index.numCells(); ++c) {
+    const auto slots = index.cellSlots(c);
+    total += slots.second - slots.first;
+    index.neighbourCells(c, ranges);
+    EXPECT_NE(std::find(ranges.begin(), ranges.end(), slots), ranges.end());
+    for (uint32_t s = slots.first; s < slots.second; ++s)
+      EXPECT_EQ(index.sortedPoints()[s],
+                pts[static_cast<std::size_t>(index.sortedToOriginal()[s])]);
+  }
+  EXPECT_EQ(total, pts.size());
+}

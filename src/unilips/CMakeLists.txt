@@ -1,6 +1,6 @@
 # Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping, image, fseg,
-# fusion <- pipeline <- apps. fseg is the only library that links LibTorch (and its headers never
-# include LibTorch's).
+# fusion <- outputs <- pipeline <- apps. fseg is the only library that links LibTorch (and its
+# headers never include LibTorch's).
 add_subdirectory(core)
 add_subdirectory(eval)
 add_subdirectory(io)
@@ -12,3 +12,4 @@ add_subdirectory(mapping)
 add_subdirectory(image)
 add_subdirectory(fseg)
 add_subdirectory(fusion)
+add_subdirectory(outputs)

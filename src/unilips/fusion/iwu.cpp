@@ -1,0 +1,144 @@
+#include "unilips/fusion/iwu.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace unilips::fusion {
+namespace {
+
+struct Match {
+  int map = -1;     // nearest map point within the search radius, -1 = none
+  float d2 = 0.f;   // its squared distance, m^2
+  bool in = false;  // within correspondence_m: the first branch of f_IWU
+};
+
+// r*_j = min(1, r_max / r_j), r_j = ||p_j|| in the sensor frame (r_j = 0: 1).
+double rStar(const Eigen::Vector3f& p_sensor, double r_max) {
+  const double r = p_sensor.cast<double>().norm();
+  return r > r_max ? r_max / r : 1.0;
+}
+
+// Representative order per map point and scan: in-branch first, then the nearer scan point,
+// then the smaller scan index.
+bool better(const Match& a, std::size_t ja, const Match& b, std::size_t jb) {
+  if (a.in != b.in) return a.in;
+  if (a.d2 != b.d2) return a.d2 < b.d2;
+  return ja < jb;
+}
+
+}  // namespace
+
+double confidenceOf(const LabelCounts& counts, double unlabelled) {
+  const double sum = static_cast<double>(counts.movable) + counts.non_movable;
+  if (sum == 0.0) return unlabelled;
+  return std::max(counts.movable, counts.non_movable) / sum;
+}
+
+StaticProbability::StaticProbability(const std::vector<Eigen::Vector3f>& map_points,
+                                     const MapIndex& index, const std::vector<LabelCounts>& counts,
+                                     IwuConfig config)
+    : map_(map_points), index_(index), config_(config) {
+  if (index.size() != map_points.size() || counts.size() != map_points.size())
+    throw std::invalid_argument("StaticProbability: map points, index and counts differ in size");
+  p_.assign(map_points.size(), static_cast<float>(config.initial_p));
+  c_.resize(map_points.size());
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    c_[i] = static_cast<float>(confidenceOf(counts[i], config.c_unlabelled));
+  rep_.assign(map_points.size(), -1);
+}
+
+void StaticProbability::update(std::size_t i, bool in, double r_star) {
+  const double a = config_.alpha, c = c_[i];
+  const double target = in ? r_star * (1.0 + c) : (1.0 - r_star) * (1.0 - c);
+  p_[i] = static_cast<float>(a * p_[i] + (1.0 - a) * target);
+  ++(in ? stats_.in : stats_.out);
+}
+
+void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
+                                const Eigen::Isometry3d& T_world_scan) {
+  stats_ = {};
+  const Eigen::Isometry3f T = T_world_scan.cast<float>();
+  const auto corr = static_cast<float>(config_.correspondence_m);
+  const float corr2 = corr * corr;
+  const auto search = static_cast<float>(std::max(config_.else_search_m, config_.correspondence_m));
+  std::vector<Match> match(scan.size());
+  tbb::task_arena arena(config_.num_threads > 0 ? config_.num_threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.size(), 2048),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t j = r.begin(); j != r.end(); ++j) {
+                          if (!scan[j].allFinite()) continue;
+                          const Eigen::Vector3f q = T * scan[j];
+                          Match& m = match[j];
+                          m.map = index_.nearest(q, search, &m.d2);
+                          m.in = m.map >= 0 && m.d2 <= corr2;
+                        }
+                      });
+  });
+  // The updates, in scan-point order; rep_ marks the map points updated by this scan.
+  std::vector<std::size_t> touched;
+  for (std::size_t j = 0; j < scan.size(); ++j) {
+    const Match& m = match[j];
+    if (m.map < 0) continue;
+    const auto i = static_cast<std::size_t>(m.map);
+    if (!config_.one_update_per_map_point_per_scan) {
+      update(i, m.in, rStar(scan[j], config_.r_max_m));
+      if (rep_[i] < 0) touched.push_back(i);
+      rep_[i] = static_cast<int>(j);
+      continue;
+    }
+    if (rep_[i] < 0) {
+      touched.push_back(i);
+      rep_[i] = static_cast<int>(j);
+    } else {
+      const auto k = static_cast<std::size_t>(rep_[i]);
+      if (better(m, j, match[k], k)) rep_[i] = static_cast<int>(j);
+    }
+  }
+  if (config_.one_update_per_map_point_per_scan)
+    for (const std::size_t i : touched) {
+      const auto j = static_cast<std::size_t>(rep_[i]);
+      update(i, match[j].in, rStar(scan[j], config_.r_max_m));
+    }
+  if (config_.free_space_evidence && !scan.empty()) {
+    // Free space: P <- alpha P for map points this scan saw through and did not update.
+    const FreeSpaceEvidenceConfig& f = config_.free_space;
+    const SphericalImage image(scan, f.image);
+    const Eigen::Isometry3f T_sw = T_world_scan.inverse().cast<float>();
+    const float lo2 = f.min_range_m * f.min_range_m, hi2 = f.max_range_m * f.max_range_m;
+    const auto alpha = static_cast<float>(config_.alpha);
+    std::vector<uint8_t> seen(map_.size(), 0);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, map_.size(), 8192),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                            if (rep_[i] >= 0) continue;
+                            const Eigen::Vector3f p = T_sw * map_[i];
+                            const float d2 = p.squaredNorm();
+                            if (d2 < lo2 || d2 > hi2) continue;
+                            const float d = std::sqrt(d2);
+                            if (image.minRangeAt(p) > d + f.margin_m + f.margin_per_m * d) {
+                              p_[i] *= alpha;
+                              seen[i] = 1;
+                            }
+                          }
+                        });
+    });
+    stats_.seen_through = static_cast<std::size_t>(std::count(seen.begin(), seen.end(), 1));
+  }
+  for (const std::size_t i : touched) rep_[i] = -1;
+}
+
+std::vector<uint8_t> StaticProbability::isStatic() const {
+  std::vector<uint8_t> out(p_.size());
+  const auto tau = static_cast<float>(config_.tau_s);
+  for (std::size_t i = 0; i < p_.size(); ++i) out[i] = p_[i] >= tau;
+  return out;
+}
+
+}  // namespace unilips::fusion

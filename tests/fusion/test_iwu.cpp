@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "unilips/fusion/iwu.hpp"
+
+using namespace unilips::fusion;
+
+namespace {
+
+LabelCounts votes(int movable, int non_movable) {
+  LabelCounts c;
+  for (int k = 0; k < movable; ++k) c.add(10);
+  for (int k = 0; k < non_movable; ++k) c.add(50);
+  return c;
+}
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+// The paper's update, as the reference.
+double inUpdate(double p, double r_star, double c) {
+  return 0.7 * p + 0.3 * r_star * (1 + c);
+}
+double outUpdate(double p, double r_star, double c) {
+  return 0.7 * p + 0.3 * (1 - r_star) * (1 - c);
+}
+
+}  // namespace
+
+TEST(Iwu, ConfidenceFromCounts) {
+  EXPECT_DOUBLE_EQ(confidenceOf(votes(3, 1), 0.5), 0.75);
+  EXPECT_DOUBLE_EQ(confidenceOf(votes(1, 3), 0.5), 0.75);
+  EXPECT_DOUBLE_EQ(confidenceOf(votes(2, 2), 0.5), 0.5);
+  EXPECT_DOUBLE_EQ(confidenceOf(votes(0, 4), 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(confidenceOf(votes(0, 0), 0.5), 0.5);
+  EXPECT_DOUBLE_EQ(confidenceOf(votes(0, 0), 0.2), 0.2);
+  LabelCounts moving;  // moving-* ids count as movable
+  moving.add(252);
+  moving.add(40);
+  moving.add(254);
+  EXPECT_DOUBLE_EQ(confidenceOf(moving, 0.5), 2.0 / 3.0);
+}
+
+// Both branches by hand, r* below and beyond r_max, and a sequence of three scans.
+TEST(Iwu, HandComputedUpdatesAndSequence) {
+  const std::vector<Eigen::Vector3f> map = {{10, 0, 0}, {10, 5, 0}, {0, 20, 0}};
+  const MapIndex index(map);
+  const std::vector<LabelCounts> counts = {votes(3, 1), votes(0, 0), votes(0, 2)};
+  IwuConfig config;
+  config.initial_p = 0.4;
+  config.r_max_m = 15;  // r* = 1 at 10 m, 15 / 20 = 0.75 at 20 m
+  StaticProbability iwu(map, index, counts, config);
+  EXPECT_FLOAT_EQ(iwu.confidence()[0], 0.75f);
+  EXPECT_FLOAT_EQ(iwu.confidence()[1], 0.5f);
+  // Scan 1 (sensor at the origin): map 0 observed at 0.1 m (in), map 1's nearest scan point at
+  // 0.5 m (else), map 2 observed at range 20 (in, r* = 0.75).
+  iwu.addScan({{10.1f, 0, 0}, {10, 5.5f, 0}, {0, 20, 0.2f}}, at(0, 0, 0));
+  double p0 = inUpdate(0.4, 1, 0.75), p1 = outUpdate(0.4, 1, 0.5);
+  double p2 = inUpdate(0.4, 15 / std::hypot(20.0, 0.2), 1.0);
+  EXPECT_NEAR(iwu.probability()[0], p0, 1e-6);  // 0.805
+  EXPECT_NEAR(iwu.probability()[1], p1, 1e-6);  // 0.28
+  EXPECT_NEAR(iwu.probability()[2], p2, 1e-6);
+  EXPECT_EQ(iwu.lastScan().in, 2u);
+  EXPECT_EQ(iwu.lastScan().out, 1u);
+  // Scan 2, sensor at (0, 0, 5) in the world: map 2 at range 20.6 (else branch at 0.4 m),
+  // map 0 unobserved (its nearest scan point is 1.2 m away: beyond else_search_m).
+  iwu.addScan({{0, 20, -4.6f}, {10, 1.2f, -5}}, at(0, 0, 5));
+  p2 = outUpdate(p2, 15 / Eigen::Vector3d(0, 20, -4.6f).norm(), 1.0);
+  EXPECT_NEAR(iwu.probability()[0], p0, 1e-6);
+  EXPECT_NEAR(iwu.probability()[2], p2, 1e-6);
+  // Scan 3: map 0 in again at 30 m range (sensor at (-20, 0, 0)): r* = 0.5.
+  iwu.addScan({{30, 0, 0.05f}}, at(-20, 0, 0));
+  p0 = inUpdate(p0, 15 / std::hypot(30.0, 0.05), 0.75);
+  EXPECT_NEAR(iwu.probability()[0], p0, 1e-6);
+  EXPECT_NEAR(iwu.probability()[1], p1, 1e-6);
+  EXPECT_EQ(iwu.isStatic(), (std::vector<uint8_t>{1, 0, 1}));  // p2 = 0.511
+  EXPECT_THROW(StaticProbability(map, index, {}), std::invalid_argument);
+}
+
+// Several scan points on one map point: one update per scan (the in-branch and the nearest scan
+// point represent it), or one per scan point in order.
+TEST(Iwu, UpdatesPerMapPointOrPerScanPoint) {
+  const std::vector<Eigen::Vector3f> map = {{10, 0, 0}};
+  const MapIndex index(map);
+  const std::vector<LabelCounts> counts = {votes(0, 1)};
+  IwuConfig per_map;
+  per_map.r_max_m = 5;  // r* = 5 / range: the representative's range matters
+  IwuConfig per_point = per_map;
+  per_point.one_update_per_map_point_per_scan = false;
+  StaticProbability a(map, index, counts, per_map), b(map, index, counts, per_point);
+  // Scan points: else (0.6 m), in at 0.2 m (range 10.2), in at 0.05 m (range 9.95).
+  const std::vector<Eigen::Vector3f> scan = {{10.6f, 0, 0}, {10.2f, 0, 0}, {9.95f, 0, 0}};
+  a.addScan(scan, at(0, 0, 0));
+  b.addScan(scan, at(0, 0, 0));
+  EXPECT_NEAR(a.probability()[0], inUpdate(0, 5 / 9.95, 1), 1e-6);
+  double p = outUpdate(0, 5 / 10.6, 1);
+  p = inUpdate(p, 5 / 10.2, 1);
+  p = inUpdate(p, 5 / 9.95, 1);
+  EXPECT_NEAR(b.probability()[0], p, 1e-6);
+  EXPECT_EQ(a.lastScan().in, 1u);
+  EXPECT_EQ(b.lastScan().in + b.lastScan().out, 3u);
+}

@@ -1,6 +1,11 @@
 #include "unilips/fusion/map_index.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -33,8 +38,10 @@ uint64_t mix(uint64_t k) {
 
 // Cell coordinate of v, clamped far outside the valid range for absurd values.
 int64_t cellCoord(float v, float inv_cell) {
-  const double f = std::floor(static_cast<double>(v) * inv_cell);
-  return static_cast<int64_t>(std::clamp(f, -1e12, 1e12));
+  double f = std::floor(static_cast<double>(v) * inv_cell);
+  if (!(f >= -1e12)) f = -1e12;  // also NaN
+  if (!(f <= 1e12)) f = 1e12;
+  return static_cast<int64_t>(f);
 }
 
 }  // namespace
@@ -44,21 +51,26 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
   if (!(cell_m > 0.f) || !std::isfinite(cell_m))
     throw std::invalid_argument("MapIndex: cell_m must be > 0");
   std::vector<std::pair<uint64_t, int>> keyed(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite())
-      throw std::invalid_argument("MapIndex: point " + std::to_string(i) + " is not finite");
-    int64_t c[3];
-    for (int a = 0; a < 3; ++a) {
-      c[a] = cellCoord(points[i][a], inv_cell_);
-      if (c[a] < -kLimit || c[a] > kLimit)
-        throw std::invalid_argument("MapIndex: point " + std::to_string(i) +
-                                    " lies outside the grid range");
-      lo_[a] = i == 0 ? c[a] : std::min(lo_[a], c[a]);
-      hi_[a] = i == 0 ? c[a] : std::max(hi_[a], c[a]);
+  std::atomic<std::size_t> bad{points.size()};  // smallest invalid point index
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16384), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      int64_t c[3] = {0, 0, 0};
+      for (int a = 0; a < 3; ++a) c[a] = cellCoord(points[i][a], inv_cell_);
+      const bool ok = points[i].allFinite() && std::max({c[0], c[1], c[2]}) <= kLimit &&
+                      std::min({c[0], c[1], c[2]}) >= -kLimit;
+      if (!ok) {
+        std::size_t cur = bad.load();
+        while (i < cur && !bad.compare_exchange_weak(cur, i)) {
+        }
+        continue;
+      }
+      keyed[i] = {pack(c[0], c[1], c[2]), static_cast<int>(i)};
     }
-    keyed[i] = {pack(c[0], c[1], c[2]), static_cast<int>(i)};
-  }
-  std::sort(keyed.begin(), keyed.end());
+  });
+  if (bad.load() < points.size())
+    throw std::invalid_argument("MapIndex: point " + std::to_string(bad.load()) +
+                                " is not finite or lies outside the grid range");
+  tbb::parallel_sort(keyed.begin(), keyed.end());
   sorted_.resize(points.size());
   original_.resize(points.size());
   for (std::size_t s = 0; s < keyed.size(); ++s) {
@@ -70,6 +82,11 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
     }
   }
   cell_begin_.push_back(static_cast<uint32_t>(points.size()));
+  for (const uint64_t key : cell_key_)
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = std::min(lo_[a], unpack(key, a));
+      hi_[a] = std::max(hi_[a], unpack(key, a));
+    }
   std::size_t table_size = 16;
   while (table_size < 2 * cell_key_.size()) table_size *= 2;
   table_mask_ = table_size - 1;
@@ -169,6 +186,10 @@ void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out
           if ((sorted_[s] - p).squaredNorm() <= r2) out.push_back(original_[s]);
       }
   std::sort(out.begin(), out.end());
+}
+
+int64_t MapIndex::keyOffset(int dx, int dy, int dz) {
+  return (static_cast<int64_t>(dx) << (2 * kBits)) + (static_cast<int64_t>(dy) << kBits) + dz;
 }
 
 void MapIndex::neighbourCells(std::size_t cell,

@@ -37,6 +37,11 @@ class MapIndex {
   }
   // Slot ranges of the (up to 27) occupied cells within one cell of `cell` (itself included).
   void neighbourCells(std::size_t cell, std::vector<std::pair<uint32_t, uint32_t>>& out) const;
+  // Packed cell coordinates per cell, ascending: x major, then y, then z. Adding
+  // keyOffset(dx, dy, dz) to a key gives the key of the cell (x + dx, y + dy, z + dz), so cells
+  // around consecutive cells can be found by merge-walking this array.
+  const std::vector<uint64_t>& cellKeys() const { return cell_key_; }
+  static int64_t keyOffset(int dx, int dy, int dz);
   const std::vector<Eigen::Vector3f>& sortedPoints() const { return sorted_; }
   const std::vector<int>& sortedToOriginal() const { return original_; }
 
@@ -53,7 +58,8 @@ class MapIndex {
   std::vector<uint64_t> table_key_;      // open addressing, power-of-two size
   std::vector<int> table_cell_;
   uint64_t table_mask_ = 0;
-  int64_t lo_[3] = {0, 0, 0}, hi_[3] = {-1, -1, -1};  // occupied cell bounds
+  // Occupied cell bounds (empty index: lo > hi).
+  int64_t lo_[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi_[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
 };
 
 }  // namespace unilips::fusion

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -29,11 +30,45 @@ uint16_t argmaxOf(const std::vector<Score>& scores, uint16_t fallback) {
   return best.label;
 }
 
+// The 9 columns (dx, dy in -1..1) of cells around a cell, each the contiguous run of cells
+// with z - 1..z + 1: one slot range per column. Cells are visited in key order, so each column's
+// cursor only moves forward (a merge walk over MapIndex::cellKeys(), no hashing).
+class Columns {
+ public:
+  Columns(const MapIndex& index, std::size_t first_cell) : index_(index) {
+    const auto& keys = index.cellKeys();
+    for (int k = 0; k < 9; ++k) {
+      lo_[k] = MapIndex::keyOffset(k / 3 - 1, k % 3 - 1, -1);
+      const uint64_t target = keys[first_cell] + static_cast<uint64_t>(lo_[k]);
+      cursor_[k] = static_cast<std::size_t>(std::lower_bound(keys.begin(), keys.end(), target) -
+                                            keys.begin());
+    }
+  }
+  // Slot ranges around `cell` (called with ascending cells).
+  void around(std::size_t cell, std::vector<std::pair<uint32_t, uint32_t>>& out) {
+    out.clear();
+    const auto& keys = index_.cellKeys();
+    for (int k = 0; k < 9; ++k) {
+      const uint64_t lo = keys[cell] + static_cast<uint64_t>(lo_[k]), hi = lo + 2;
+      std::size_t& c = cursor_[k];
+      while (c < keys.size() && keys[c] < lo) ++c;
+      std::size_t e = c;
+      while (e < keys.size() && keys[e] <= hi) ++e;
+      if (e > c) out.emplace_back(index_.cellSlots(c).first, index_.cellSlots(e - 1).second);
+    }
+  }
+
+ private:
+  const MapIndex& index_;
+  int64_t lo_[9];
+  std::size_t cursor_[9];
+};
+
 // One cell of the grid: every point in it against the points of the 27 cells around it.
 void propagateCell(const MapIndex& index, std::size_t cell, const std::vector<uint16_t>& slot_label,
                    float r2, float inv_two_sigma2, std::vector<uint16_t>& out,
-                   std::vector<std::pair<uint32_t, uint32_t>>& ranges, std::vector<Score>& scores) {
-  index.neighbourCells(cell, ranges);
+                   const std::vector<std::pair<uint32_t, uint32_t>>& ranges,
+                   std::vector<Score>& scores) {
   const auto& pts = index.sortedPoints();
   const auto [begin, end] = index.cellSlots(cell);
   for (uint32_t s = begin; s < end; ++s) {
@@ -67,26 +102,30 @@ std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points,
     throw std::invalid_argument("propagate: " + std::to_string(labels.size()) + " labels for " +
                                 std::to_string(points.size()) + " points");
   if (!(config.radius_m > 0.0)) throw std::invalid_argument("propagate: radius_m must be > 0");
+  if (points.empty()) return {};
   const auto r = static_cast<float>(config.radius_m);
   const float sigma = 0.5f * r;
   const float r2 = r * r, inv_two_sigma2 = 1.f / (2.f * sigma * sigma);
-  // Cells a hair larger than r: every neighbour within r is in the 27 cells around a point
-  // even under float rounding of the cell coordinates.
-  const MapIndex index(points, r * (1.f + 1e-4f));
-  std::vector<uint16_t> slot_label(points.size());
-  for (std::size_t s = 0; s < points.size(); ++s)
-    slot_label[s] = labels[static_cast<std::size_t>(index.sortedToOriginal()[s])];
   std::vector<uint16_t> out(points.size());
   tbb::task_arena arena(config.num_threads > 0 ? config.num_threads : tbb::task_arena::automatic);
   arena.execute([&] {
+    // Cells a hair larger than r: every neighbour within r is in the 27 cells around a point
+    // even under float rounding of the cell coordinates.
+    const MapIndex index(points, r * (1.f + 1e-4f));
+    std::vector<uint16_t> slot_label(points.size());
+    for (std::size_t s = 0; s < points.size(); ++s)
+      slot_label[s] = labels[static_cast<std::size_t>(index.sortedToOriginal()[s])];
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, index.numCells(), 256),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         std::vector<std::pair<uint32_t, uint32_t>> ranges;
                         std::vector<Score> scores;
-                        ranges.reserve(27);
-                        for (std::size_t c = range.begin(); c != range.end(); ++c)
+                        ranges.reserve(9);
+                        Columns columns(index, range.begin());
+                        for (std::size_t c = range.begin(); c != range.end(); ++c) {
+                          columns.around(c, ranges);
                           propagateCell(index, c, slot_label, r2, inv_two_sigma2, out, ranges,
                                         scores);
+                        }
                       });
   });
   return out;

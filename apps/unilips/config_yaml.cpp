@@ -85,6 +85,37 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
        {"mask_downsample", [&](const YAML::Node& n) { ec.mask_downsample = n.as<int>(); }},
        {"min_mask_pixels", [&](const YAML::Node& n) { ec.min_mask_pixels = n.as<int>(); }},
        {"num_threads", [&](const YAML::Node& n) { ec.num_threads = n.as<int>(); }}});
+  auto& fu = c.fusion;
+  applySection(
+      file, root, "fusion",
+      {{"accumulate", [&](const YAML::Node& n) { fu.accumulate = n.as<bool>(); }},
+       {"propagate", [&](const YAML::Node& n) { fu.propagate = n.as<bool>(); }},
+       {"accumulation_radius_m",
+        [&](const YAML::Node& n) { fu.accumulation.max_correspondence_m = n.as<double>(); }},
+       {"propagation_radius_m",
+        [&](const YAML::Node& n) { fu.propagation.radius_m = n.as<double>(); }},
+       {"semantics_correspondence_m",
+        [&](const YAML::Node& n) { fu.semantics.correspondence_m = n.as<double>(); }},
+       {"moving_no_correspondence_m",
+        [&](const YAML::Node& n) { fu.moving.no_correspondence_m = n.as<double>(); }},
+       {"moving_neighbour_radius_m",
+        [&](const YAML::Node& n) { fu.moving.neighbour_radius_m = n.as<double>(); }},
+       {"moving_min_neighbours",
+        [&](const YAML::Node& n) { fu.moving.min_neighbours = n.as<int>(); }}});
+  auto& iwu = c.fusion.iwu;
+  applySection(
+      file, root, "iwu",
+      {{"alpha", [&](const YAML::Node& n) { iwu.alpha = n.as<double>(); }},
+       {"tau_s", [&](const YAML::Node& n) { iwu.tau_s = n.as<double>(); }},
+       {"r_max_m", [&](const YAML::Node& n) { iwu.r_max_m = n.as<double>(); }},
+       {"correspondence_m", [&](const YAML::Node& n) { iwu.correspondence_m = n.as<double>(); }},
+       {"initial_p", [&](const YAML::Node& n) { iwu.initial_p = n.as<double>(); }},
+       {"c_unlabelled", [&](const YAML::Node& n) { iwu.c_unlabelled = n.as<double>(); }},
+       {"one_update_per_map_point_per_scan",
+        [&](const YAML::Node& n) { iwu.one_update_per_map_point_per_scan = n.as<bool>(); }},
+       {"else_search_m", [&](const YAML::Node& n) { iwu.else_search_m = n.as<double>(); }},
+       {"free_space_evidence",
+        [&](const YAML::Node& n) { iwu.free_space_evidence = n.as<bool>(); }}});
   auto& li = c.image.lifting;
   applySection(file, root, "lifting",
                {{"occlusion_mask", [&](const YAML::Node& n) { li.occlusion_mask = n.as<bool>(); }},

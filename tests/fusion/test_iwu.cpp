@@ -89,7 +89,8 @@ TEST(Iwu, UpdatesPerMapPointOrPerScanPoint) {
   const MapIndex index(map);
   const std::vector<LabelCounts> counts = {votes(0, 1)};
   IwuConfig per_map;
-  per_map.r_max_m = 5;  // r* = 5 / range: the representative's range matters
+  per_map.initial_p = 0;  // the hand computation starts from 0
+  per_map.r_max_m = 5;    // r* = 5 / range: the representative's range matters
   IwuConfig per_point = per_map;
   per_point.one_update_per_map_point_per_scan = false;
   StaticProbability a(map, index, counts, per_map), b(map, index, counts, per_point);

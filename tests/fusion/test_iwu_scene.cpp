@@ -89,14 +89,26 @@ std::vector<LabelCounts> labelled(const Scene& s, bool ghost_labelled) {
   return counts;
 }
 
+// These scenes start from P = 0 (a point must be observed to be kept), where one observation
+// decides; the pipeline's default starts from tau_s (iwu.hpp).
+IwuConfig fromZero() {
+  IwuConfig c;
+  c.initial_p = 0.0;
+  return c;
+}
+
 }  // namespace
 
-// The paper's rule: the unlabelled ghost (C = 0.5) observed once gets P = 0.3 * 1.5 = 0.45 and
-// is removed; the wall, observed by all five scans, stays.
+// The paper's rule from P = 0: the unlabelled ghost (C = 0.5) observed once gets
+// P = 0.3 * 1.5 = 0.45 and is removed; the wall, observed by all five scans, stays. From
+// tau_s the same ghost ends at 0.7 * 0.5 + 0.45 = 0.8 and stays: no later scan point comes
+// near it (the free-space variant below removes such ghosts).
 TEST(IwuGhost, SeenOnceRemovedWallKept) {
   const Scene s = makeScene();
   std::vector<float> p;
-  const auto st = run(s, labelled(s, false), IwuConfig{}, &p);
+  const auto st = run(s, labelled(s, false), fromZero(), &p);
+  const auto from_tau = run(s, labelled(s, false), IwuConfig{});
+  EXPECT_EQ(countStatic(from_tau, s.wall_points, s.map.size()), s.map.size() - s.wall_points);
   EXPECT_EQ(countStatic(st, 0, s.wall_points), s.wall_points);
   EXPECT_EQ(countStatic(st, s.wall_points, s.map.size()), 0u);
   for (std::size_t i = s.wall_points; i < s.map.size(); ++i) EXPECT_NEAR(p[i], 0.45, 1e-6);
@@ -107,22 +119,22 @@ TEST(IwuGhost, SeenOnceRemovedWallKept) {
 // static from that one observation.
 TEST(IwuGhost, PerScanPointKeepsDenseGhost) {
   const Scene s = makeScene();
-  IwuConfig config;
+  IwuConfig config = fromZero();
   config.one_update_per_map_point_per_scan = false;
   const auto st = run(s, labelled(s, false), config);
   EXPECT_EQ(countStatic(st, s.wall_points, s.map.size()), s.map.size() - s.wall_points);
 }
 
-// A ghost labelled car (C = 1) observed once gets P = 0.6 >= 0.5: the paper's rule keeps it, as
-// no later scan point lies near it. Free-space evidence: the later scans saw the wall through
-// it, P = 0.6 * 0.7^4 = 0.144, and it is removed; the wall is unaffected.
+// From P = 0, a ghost labelled car (C = 1) observed once gets P = 0.6 >= 0.5: the paper's rule
+// keeps it, as no later scan point lies near it. Free-space evidence: the later scans saw the wall
+// through it, P = 0.6 * 0.7^4 = 0.144, and it is removed; the wall is unaffected.
 TEST(IwuGhost, FreeSpaceRemovesGhostThePaperRuleKeeps) {
   const Scene s = makeScene();
   const auto counts = labelled(s, true);
-  const auto paper = run(s, counts, IwuConfig{});
+  const auto paper = run(s, counts, fromZero());
   EXPECT_EQ(countStatic(paper, s.wall_points, s.map.size()), s.map.size() - s.wall_points);
   EXPECT_EQ(countStatic(paper, 0, s.wall_points), s.wall_points);
-  IwuConfig config;
+  IwuConfig config = fromZero();
   config.free_space_evidence = true;
   std::vector<float> p;
   const auto fs = run(s, counts, config, &p);

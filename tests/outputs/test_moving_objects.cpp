@@ -44,14 +44,18 @@ TEST(MovingObjects, UnexplainedClustersMoveIsolatedPointsDoNot) {
   EXPECT_EQ(triple[wall + 11] + triple[wall + 12] + triple[wall + 13], 3);
 }
 
-TEST(MovingObjects, CorrespondenceRadiusIsThirtyCentimetres) {
+TEST(MovingObjects, CorrespondenceRadiusIsFifteenCentimetres) {
   Scene s = scene();
   const std::size_t n = s.scan.size();
-  for (int i = 0; i < 4; ++i) s.scan.emplace_back(8.75f, 0.05f * i, 1.f);  // 0.25 m off the wall
-  for (int i = 0; i < 4; ++i) s.scan.emplace_back(8.6f, 2.f + 0.05f * i, 1.f);  // 0.4 m off
+  for (int i = 0; i < 4; ++i) s.scan.emplace_back(8.9f, 0.05f * i, 1.f);  // 0.1 m off the wall
+  for (int i = 0; i < 4; ++i) s.scan.emplace_back(8.8f, 2.f + 0.05f * i, 1.f);  // 0.2 m off
   const auto moving = movingObjects(s.scan, s.T_world_scan, fusion::MapIndex(s.map));
   for (int i = 0; i < 4; ++i) EXPECT_EQ(moving[n + i], 0);
   for (int i = 4; i < 8; ++i) EXPECT_EQ(moving[n + i], 1);
+  MovingObjectsConfig paper_radius;  // the IWU's 0.30 m explains both groups
+  paper_radius.no_correspondence_m = 0.30;
+  const auto wide = movingObjects(s.scan, s.T_world_scan, fusion::MapIndex(s.map), paper_radius);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(wide[n + i], 0);
 }
 
 TEST(MovingObjects, LabelsTakeMovingTwins) {

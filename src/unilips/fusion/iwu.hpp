@@ -9,8 +9,11 @@
 // (P is a score, not a probability: its fixed point under repeated observation is 1 + C.)
 //
 // What the paper leaves open, and our choices (each is a field of IwuConfig):
-//  - initial P: 0. A map point then has to be observed to be kept: once observed, P = 0.3 (1 + C)
-//    (0.45..0.6, static only if C > 2/3); twice, P >= 0.765 (always static).
+//  - initial P: tau_s (0.5): a map point stays unless the scans speak against it. With 0 (a
+//    point must be observed to be kept: once, P = 0.3 (1 + C), static only if C > 2/3) a third
+//    of M left the map on the simulated drive -- points no scan point ever picks as its nearest
+//    (M is finer than a scan) and points seen once outside the camera view -- SA 96.4 %, final
+//    MOS IoU 40.6 %; with tau_s: SA 99.9 %, MOS 67.4 % (40 frames, 0.3 m moving radius).
 //  - C of a never-labelled map point (0/0 in the formula): 0.5, the value of maximal ambiguity
 //    (equal movable and non-movable votes) and the smallest C a labelled point can have, so an
 //    unlabelled point is never more credible than a labelled one.
@@ -55,7 +58,7 @@ struct IwuConfig {
   double tau_s = 0.5;              // static when P >= tau_s (paper)
   double r_max_m = 200.0;          // full-credibility radius of r* (paper), m
   double correspondence_m = 0.30;  // in-branch radius (paper), m
-  double initial_p = 0.0;          // ours: a map point must be observed to be kept (see above)
+  double initial_p = 0.5;          // ours: tau_s, kept unless the scans speak against it
   double c_unlabelled = 0.5;       // ours: C of a map point without movable/non-movable votes
   bool one_update_per_map_point_per_scan = true;  // ours: false = one update per scan point
   // ours: the else-branch takes the nearest map point within this distance, m (>=

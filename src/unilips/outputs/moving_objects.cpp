@@ -31,6 +31,11 @@ uint16_t movingTwin(uint16_t movable) {
   return core::toMoving(movable);
 }
 
+// Voters for a moving point without a movable label of its own: its nearest moving points
+// within the radius, at most this many (a dense object would otherwise cost a radius query of
+// hundreds of points per point).
+constexpr std::size_t kVoters = 16;
+
 }  // namespace
 
 std::vector<uint8_t> movingObjects(const std::vector<Eigen::Vector3f>& scan_sensor,
@@ -46,9 +51,11 @@ std::vector<uint8_t> movingObjects(const std::vector<Eigen::Vector3f>& scan_sens
   std::vector<uint8_t> moving(scan_sensor.size(), 0);
   const auto r = static_cast<float>(config.neighbour_radius_m);
   for (std::size_t j = 0; j < c.index.size(); ++j) {
-    // The candidate itself is among its neighbours: "at least n others" = n + 1 in the radius.
-    const auto n = c.tree.radius(c.tree.points()[j], r).size();
-    moving[c.index[j]] = n >= static_cast<std::size_t>(config.min_neighbours) + 1;
+    // The candidate itself is among its neighbours: "at least n others" = the (n + 1)-th
+    // nearest candidate lies within the radius (a k-NN query: dense clusters stay cheap).
+    const auto k = static_cast<std::size_t>(config.min_neighbours) + 1;
+    const auto nn = c.tree.knn(c.tree.points()[j], k);
+    moving[c.index[j]] = nn.size() == k && nn.back().distance_sq <= r * r;
   }
   return moving;
 }
@@ -68,7 +75,8 @@ void labelMovingPoints(const std::vector<Eigen::Vector3f>& scan_sensor,
       continue;
     }
     std::map<uint16_t, int> votes;  // ordered: ties go to the smaller id
-    for (const auto& nb : m.tree.radius(m.tree.points()[j], r)) {
+    for (const auto& nb : m.tree.knn(m.tree.points()[j], kVoters)) {
+      if (nb.distance_sq > r * r) break;
       const uint16_t l = core::toStatic(labels[m.index[nb.index]]);
       if (core::isMovable(l)) ++votes[l];
     }

@@ -5,9 +5,10 @@
 // are noise or new static surface).
 //
 // Their labels: a moving point takes the moving-* twin of its own semantic label when that is a
-// movable class; otherwise the most frequent movable label among the moving points within
-// neighbour_radius_m; otherwise moving-car (ours: the commonest mover; the paper does not say).
-// Bicycle and motorcycle, which have no moving-* twin, become moving-bicyclist / -motorcyclist.
+// movable class; otherwise the most frequent movable label among its 16 nearest moving points
+// within neighbour_radius_m; otherwise moving-car (ours: the commonest mover; the paper does not
+// say). Bicycle and motorcycle, which have no moving-* twin, become moving-bicyclist /
+// -motorcyclist.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
@@ -17,9 +18,13 @@
 namespace unilips::outputs {
 
 struct MovingObjectsConfig {
-  double no_correspondence_m = 0.30;  // as the IWU's correspondence radius
-  double neighbour_radius_m = 1.0;    // the paper's 1 m ...
-  int min_neighbours = 2;             // ... and 2 other candidates
+  // Ours (the paper gives no radius for this rule): 0.15 m. With the IWU's 0.30 m the lowest
+  // 0.3 m of every vehicle is "explained" by the road beneath it; on the 40-frame simulated
+  // drive the MOS IoU is 67.4 % at 0.30 m, 73.5 % at 0.2, 76.6 % at 0.15, 79.3 % at 0.1 (but
+  // then scan points between the 0.1 m map voxels start to look unexplained).
+  double no_correspondence_m = 0.15;
+  double neighbour_radius_m = 1.0;  // the paper's 1 m ...
+  int min_neighbours = 2;           // ... and 2 other candidates
 };
 
 // Per point: non-zero = moving.

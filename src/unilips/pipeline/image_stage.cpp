@@ -63,6 +63,7 @@ ImageStageResult runImageStage(const io::Sequence& seq,
   r.source = source->describe();
   const std::size_t n = seq.numFrames();
   r.lifted.resize(n);
+  r.in_view.resize(n);
   double eval_s = 0;  // scoring against ground truth, not part of the stage's runtime
   ImageStageConfig no_mask = config;
   no_mask.lifting.occlusion_mask = false;
@@ -80,6 +81,7 @@ ImageStageResult runImageStage(const io::Sequence& seq,
     const auto& points = i < scans.size() ? scans[i] : std::vector<Eigen::Vector3f>{};
     if (points.empty() || !any) {
       r.lifted[i].assign(points.size(), 0);
+      r.in_view[i].assign(points.size(), 0);
       continue;
     }
     const image::LiftResult lifted = liftFrame(seq, i, points, maps, T_world_scan, config);
@@ -102,6 +104,9 @@ ImageStageResult runImageStage(const io::Sequence& seq,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
     }
     r.lifted[i] = lifted.labels;
+    r.in_view[i].resize(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k)
+      r.in_view[i][k] = lifted.view[k] != image::PointView::kOutside;
   }
   if (progress) progress("lifting", static_cast<int>(n), static_cast<int>(n));
   r.lifting_s =

@@ -28,6 +28,7 @@ struct ImageStageResult {
   bool ran = false;                           // false: no label source (stage skipped)
   std::string source;                         // LabelSource::describe()
   std::vector<std::vector<uint16_t>> lifted;  // per frame, per point (0 = no label)
+  std::vector<std::vector<uint8_t>> in_view;  // per frame, per point: inside a camera image
   std::size_t points_inside = 0, points_occluded = 0, points_labelled = 0;
   std::size_t frames_without_maps = 0;            // frames where no camera had a label map
   bool has_scores = false;                        // the log has per-point ground truth

@@ -11,11 +11,12 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// DynamicMap SA/DA of M: every stride-th labelled point of every scan, placed in the world by
-// the refined poses, is static or dynamic by its ground-truth label; kept when M is near it.
+}  // namespace
+
 eval::MapScores scoreMap(const io::Sequence& seq,
                          const std::vector<std::vector<Eigen::Vector3f>>& scans,
-                         const std::vector<Eigen::Isometry3d>& poses, const mapping::StaticMap& map,
+                         const std::vector<Eigen::Isometry3d>& poses,
+                         const std::vector<Eigen::Vector3f>& map_points,
                          const MappingStageConfig& config, bool& has_labels,
                          double& parked_kept_pct) {
   std::vector<Eigen::Vector3f> gt_points, parked;
@@ -38,12 +39,10 @@ eval::MapScores scoreMap(const io::Sequence& seq,
   if (!has_labels) return {};
   // Parked vehicles are movable but static: they must stay in the map.
   parked_kept_pct = eval::evaluateDynamicMap(parked, std::vector<uint8_t>(parked.size(), 0),
-                                             map.points, config.eval_min_dis_m)
+                                             map_points, config.eval_min_dis_m)
                         .sa_pct;
-  return eval::evaluateDynamicMap(gt_points, gt_dynamic, map.points, config.eval_min_dis_m);
+  return eval::evaluateDynamicMap(gt_points, gt_dynamic, map_points, config.eval_min_dis_m);
 }
-
-}  // namespace
 
 MappingStageResult runMapping(const io::Sequence& seq,
                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
@@ -70,8 +69,8 @@ MappingStageResult runMapping(const io::Sequence& seq,
   if (config.free_space_cleaning)
     r.cleaned = mapping::removeSeenThrough(r.map, scans, r.refined.T_world_scan, config.free_space);
   r.map_s = secondsSince(t0);
-  r.map_scores = scoreMap(seq, scans, r.refined.T_world_scan, r.map, config, r.has_map_scores,
-                          r.parked_kept_pct);
+  r.map_scores = scoreMap(seq, scans, r.refined.T_world_scan, r.map.points, config,
+                          r.has_map_scores, r.parked_kept_pct);
   return r;
 }
 

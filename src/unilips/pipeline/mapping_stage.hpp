@@ -41,4 +41,15 @@ MappingStageResult runMapping(const io::Sequence& seq,
                               const std::vector<Eigen::Isometry3d>& poses,
                               const MappingStageConfig& config = {});
 
+// DynamicMap SA/DA of a map: every eval_point_stride-th labelled point of every scan, placed in
+// the world by the poses, is static or dynamic by its ground-truth label, and kept when the map
+// has a point within eval_min_dis_m. has_labels: false when the log has no per-point labels;
+// parked_kept_pct: SA over the parked (movable, static) vehicles.
+eval::MapScores scoreMap(const io::Sequence& seq,
+                         const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                         const std::vector<Eigen::Isometry3d>& poses,
+                         const std::vector<Eigen::Vector3f>& map_points,
+                         const MappingStageConfig& config, bool& has_labels,
+                         double& parked_kept_pct);
+
 }  // namespace unilips::pipeline

@@ -5,6 +5,7 @@
 #include "unilips/eval/mos.hpp"
 #include "unilips/eval/odometry.hpp"
 #include "unilips/eval/semantic.hpp"
+#include "unilips/eval/semantic_reductions.hpp"
 
 namespace unilips::pipeline {
 
@@ -68,6 +69,40 @@ void addImageMetrics(const ImageStageResult& r, Metrics& m) {
   for (int c = 1; c < eval::kNumTrainClasses; ++c)
     if (with.defined[c])
       m["semantics.iou_lifted." + std::string(eval::trainClassName(c))] = with.iou_pct[c];
+}
+
+void addFusionMetrics(const FusionStageResult& r, Metrics& m) {
+  m["runtime.fusion_s"] = r.accumulate_s + r.propagate_s + r.iwu_s + r.outputs_s;
+  m["runtime.accumulation_s"] = r.accumulate_s;
+  m["runtime.propagation_s"] = r.propagate_s;
+  m["runtime.iwu_s"] = r.iwu_s;
+  m["map_refined.points"] = static_cast<double>(r.refined_points);
+  if (r.has_map_scores) {
+    for (const char* k : {"sa", "da", "aa", "ha", "sa_parked"}) {
+      const std::string key = std::string("map.") + k;
+      if (m.count(key)) m["map_init." + std::string(k)] = m[key];
+    }
+    m["map.sa"] = r.map_scores.sa_pct;
+    m["map.da"] = r.map_scores.da_pct;
+    m["map.aa"] = r.map_scores.aa_pct;
+    m["map.ha"] = r.map_scores.ha_pct;
+    m["map.sa_parked"] = r.parked_kept_pct;
+  }
+  if (!r.has_scores) return;
+  if (r.mos.defined()) m["mos.iou"] = r.mos.iouPct();
+  if (!r.has_semantics) return;
+  m["semantics.miou_propagated"] = eval::computeIoU(r.propagated_in_view).miou_pct;
+  m["semantics.miou_propagated_all"] = eval::computeIoU(r.propagated_all).miou_pct;
+  const eval::IoUResult final_view = eval::computeIoU(r.final_in_view);
+  m["semantics.miou_final"] = final_view.miou_pct;
+  m["semantics.miou_final_all"] = eval::computeIoU(r.final_all).miou_pct;
+  m["semantics.cat_miou_final"] =
+      eval::computeReducedIoU(r.final_in_view, eval::categories6()).miou_pct;
+  m["semantics.classes11_miou_final"] =
+      eval::computeReducedIoU(r.final_in_view, eval::classes11()).miou_pct;
+  for (int c = 1; c < eval::kNumTrainClasses; ++c)
+    if (final_view.defined[c])
+      m["semantics.iou_final." + std::string(eval::trainClassName(c))] = final_view.iou_pct[c];
 }
 
 std::string metricsJson(const Metrics& metrics) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/fusion_stage.hpp"
 #include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
 #include "unilips/pipeline/mapping_stage.hpp"
@@ -25,6 +26,11 @@ void addMappingMetrics(const io::Sequence& seq, const MappingStageResult& result
 // camera view, when the log has labels), per-class semantics.iou_lifted.<class>,
 // lifting.occluded_pct, runtime.lifting_s; nothing when the stage did not run.
 void addImageMetrics(const ImageStageResult& result, Metrics& metrics);
+
+// semantics.miou_propagated / _final (in the camera view, comparable with miou_lifted) and
+// *_all (every point), semantics.cat_miou_final / classes11_miou_final, mos.iou, map.* of
+// M_refined (the M before the IWU moves to map_init.*), runtime.fusion_s.
+void addFusionMetrics(const FusionStageResult& result, Metrics& metrics);
 
 std::string metricsJson(const Metrics& metrics);
 

@@ -16,6 +16,40 @@ namespace unilips::pipeline {
 namespace fs = std::filesystem;
 namespace {
 
+// labels/<frame>.label (when there are semantics), mos/<frame>.label, map/refined.ply.
+void writeFusionOutputs(const fs::path& tmp, const io::Sequence& seq, const mapping::StaticMap& map,
+                        const FusionStageResult& f) {
+  for (std::size_t i = 0; i < seq.numFrames(); ++i) {
+    const std::string name = seq.frameName(i) + ".label";
+    if (f.has_semantics)
+      io::writeLabels(tmp / "labels" / name,
+                      std::vector<uint32_t>(f.labels[i].begin(), f.labels[i].end()));
+    std::vector<uint32_t> mos(f.moving[i].size());
+    for (std::size_t k = 0; k < mos.size(); ++k)
+      mos[k] = f.moving[i][k] ? core::label::kMoving : 9;  // SemanticKITTI-MOS: 9 static
+    io::writeLabels(tmp / "mos" / name, mos);
+  }
+  std::vector<Eigen::Vector3f> xyz;
+  io::PlyField label{"label", {}, {}}, probability{"static_probability", {}, {}};
+  for (std::size_t m = 0; m < map.points.size(); ++m) {
+    if (!f.in_refined[m]) continue;
+    xyz.push_back(map.points[m]);
+    label.u32.push_back(f.map_labels[m]);
+    probability.f32.push_back(f.static_probability[m]);
+  }
+  io::writePly(
+      tmp / "map" / "refined.ply", xyz,
+      xyz.empty() ? std::vector<io::PlyField>{} : std::vector<io::PlyField>{label, probability});
+}
+
+std::string fusionLogLines(const FusionStageResult& f) {
+  return fmt::format(
+      "fusion {:.2f} s (accumulation {:.2f}, propagation {:.2f}, IWU {:.2f}, "
+      "outputs {:.2f}): M_refined keeps {} map points\n",
+      f.accumulate_s + f.propagate_s + f.iwu_s + f.outputs_s, f.accumulate_s, f.propagate_s,
+      f.iwu_s, f.outputs_s, f.refined_points);
+}
+
 std::string imageLogLines(const ImageStageResult& r) {
   if (!r.ran) return "lifting skipped: no 2D label maps (labels2d.source)\n";
   return fmt::format(
@@ -80,9 +114,14 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     for (std::size_t i = 0; i < seq->numFrames(); ++i)
       io::writeLabels(tmp / "lifted" / (seq->frameName(i) + ".label"),
                       std::vector<uint32_t>(lifted.lifted[i].begin(), lifted.lifted[i].end()));
+  const FusionStageResult fused =
+      runFusion(*seq, lidar.deskewed, mapped.refined.T_world_scan, mapped.map, lifted,
+                config.fusion, config.mapping, progress);
+  writeFusionOutputs(tmp, *seq, mapped.map, fused);
   Metrics metrics = lidarBranchMetrics(*seq, lidar);
   addMappingMetrics(*seq, mapped, metrics);
   addImageMetrics(lifted, metrics);
+  addFusionMetrics(fused, metrics);
   RunSummary summary;
   summary.frames = seq->numFrames();
   summary.metrics_json = metricsJson(metrics);
@@ -95,7 +134,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                   input.string(), seq->format(), seq->numFrames(), lidar.odometry_s,
                   lidar.frames_with_imu, lidar.mos_s, mapped.mapping_s,
                   mapped.refined.keyframes.size(), mapped.refined.loops.size(), mapped.map_s,
-                  mapped.map.points.size(), imageLogLines(lifted)));
+                  mapped.map.points.size(), imageLogLines(lifted) + fusionLogLines(fused)));
   const auto& o = config.lidar.odometry;
   const auto& m = config.lidar.mos;
   const auto& li = config.image.lifting;

@@ -1,13 +1,15 @@
 #pragma once
 // `unilips run`: the pipeline stages on any readable sequence, into the output folder layout of
 // DESIGN.md. Written so far: poses/odometry.txt, mos_init/<frame>.label, poses/refined.txt,
-// map/static.ply, lifted/<frame>.label (when the log has 2D label maps), run.yaml, log.txt and
-// metrics.json (figures against the log's ground truth
+// map/static.ply, lifted/<frame>.label (when the log has 2D label maps), labels/<frame>.label
+// (final semantics, movers as moving-*), mos/<frame>.label, map/refined.ply, run.yaml, log.txt
+// and metrics.json (figures against the log's ground truth
 // when it has some). The folder is built as OUT.partial and renamed when complete.
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "unilips/pipeline/fusion_stage.hpp"
 #include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
 #include "unilips/pipeline/mapping_stage.hpp"
@@ -18,6 +20,7 @@ struct RunConfig {
   LidarBranchConfig lidar;
   MappingStageConfig mapping;
   ImageStageConfig image;
+  FusionStageConfig fusion;
   bool overwrite = false;  // replace OUT when it is an earlier run's output
 };
 

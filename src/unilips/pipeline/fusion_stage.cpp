@@ -1,0 +1,125 @@
+#include "unilips/pipeline/fusion_stage.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+
+#include "unilips/core/labels.hpp"
+#include "unilips/fusion/map_index.hpp"
+
+namespace unilips::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Scores one scan's labels against the truth, over all points and over those in view (points
+// the lifting saw: a non-zero lifted label, or a zero one inside an image -- the image stage
+// marks both in `in_view`).
+void score(const std::vector<uint16_t>& pred, const std::vector<uint32_t>& gt,
+           const std::vector<uint8_t>& in_view, eval::ConfusionMatrix& all,
+           eval::ConfusionMatrix& view) {
+  for (std::size_t k = 0; k < pred.size(); ++k) {
+    const auto truth = static_cast<uint16_t>(gt[k] & 0xFFFFu);
+    all.add(pred[k], truth);
+    if (!in_view.empty() && in_view[k]) view.add(pred[k], truth);
+  }
+}
+
+}  // namespace
+
+FusionStageResult runFusion(const io::Sequence& seq,
+                            const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                            const std::vector<Eigen::Isometry3d>& poses,
+                            const mapping::StaticMap& map, const ImageStageResult& image,
+                            const FusionStageConfig& config, const MappingStageConfig& scoring,
+                            const Progress& progress) {
+  FusionStageResult r;
+  const std::size_t n = scans.size();
+  r.has_semantics = image.ran;
+  const fusion::MapIndex index(map.points);
+
+  // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
+  auto t0 = Clock::now();
+  fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
+  if (r.has_semantics && config.accumulate)
+    for (std::size_t i = 0; i < n; ++i) accumulator.addScan(scans[i], poses[i], image.lifted[i]);
+  r.map_labels = accumulator.labels();
+  r.accumulate_s = secondsSince(t0);
+
+  // Algorithm 1 over the map.
+  t0 = Clock::now();
+  if (r.has_semantics && config.accumulate && config.propagate)
+    r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
+  r.propagate_s = secondsSince(t0);
+
+  // f_IWU over all scans -> M_refined.
+  t0 = Clock::now();
+  fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
+    iwu.addScan(scans[i], poses[i]);
+  }
+  if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
+  r.static_probability = iwu.probability();
+  r.in_refined = iwu.isStatic();
+  std::vector<Eigen::Vector3f> refined_points;
+  std::vector<uint16_t> refined_labels;
+  for (std::size_t m = 0; m < map.points.size(); ++m)
+    if (r.in_refined[m]) {
+      refined_points.push_back(map.points[m]);
+      refined_labels.push_back(r.map_labels[m]);
+    }
+  r.refined_points = refined_points.size();
+  r.iwu_s = secondsSince(t0);
+
+  // Outputs per scan (§3.4), scored against the truth when the log has labels.
+  t0 = Clock::now();
+  const fusion::MapIndex refined(refined_points);
+  r.labels.resize(n);
+  r.moving.resize(n);
+  std::vector<std::vector<uint16_t>> propagated(n);
+  std::atomic<int> done{0};
+  // Frames are independent: in parallel (the map indices are read-only).
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    // Per-scan semantics: read off the propagated map M (before the IWU) and off M_refined.
+    propagated[i].assign(scans[i].size(), 0);
+    r.labels[i].assign(scans[i].size(), 0);
+    if (r.has_semantics && !config.accumulate) {
+      propagated[i] = r.labels[i] = image.lifted[i];  // ablation: the scan's own labels
+    } else if (r.has_semantics) {
+      propagated[i] = outputs::scanSemantics(scans[i], poses[i], index, r.map_labels,
+                                             image.lifted[i], config.semantics)
+                          .labels;
+      r.labels[i] = outputs::scanSemantics(scans[i], poses[i], refined, refined_labels,
+                                           image.lifted[i], config.semantics)
+                        .labels;
+    }
+    r.moving[i] = outputs::movingObjects(scans[i], poses[i], refined, config.moving);
+    outputs::labelMovingPoints(scans[i], r.moving[i], r.labels[i], config.moving);
+    if (progress && tbb::this_task_arena::current_thread_index() == 0)
+      progress("outputs", done.load(), static_cast<int>(n));
+    ++done;
+  });
+  r.outputs_s = secondsSince(t0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto gt = seq.labels(i);
+    if (!gt || gt->size() != scans[i].size() || scans[i].empty()) continue;
+    r.has_scores = true;
+    if (r.has_semantics) {
+      score(propagated[i], *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);
+      score(r.labels[i], *gt, image.in_view[i], r.final_all, r.final_in_view);
+    }
+    r.mos.addFlags(r.moving[i], *gt);
+  }
+  if (progress) progress("outputs", static_cast<int>(n), static_cast<int>(n));
+  r.map_scores =
+      scoreMap(seq, scans, poses, refined_points, scoring, r.has_map_scores, r.parked_kept_pct);
+  return r;
+}
+
+}  // namespace unilips::pipeline

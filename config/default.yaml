@@ -69,3 +69,27 @@ lifting:                  # occlusion-aware lifting of the 2D labels onto the sc
   neighbourhood_half_height_px: 4   # chosen on the simulated drive (BENCHMARK.md, "Lifting")
   min_depth_m: 0.5        # nearer points are not lifted
   compensate_ego_motion: true   # move each scan to the image's exposure time
+
+fusion:                   # label accumulation, propagation and outputs (§3.3, §3.4)
+  accumulate: true        # false (ablation): each scan keeps its own lifted labels
+  propagate: true         # false (ablation): map labels are the accumulated arg-max only
+  accumulation_radius_m: 0.2      # a labelled scan point counts on its nearest map point within
+                                  # this (ours: a 0.1 m voxel's point is <= 0.17 m from the scan
+                                  # points it holds)
+  propagation_radius_m: 0.2       # Algorithm 1's r (paper); sigma = r / 2
+  semantics_correspondence_m: 0.2 # a scan point reads its label off the map point within this
+  moving_no_correspondence_m: 0.15  # ours: a moving candidate has no M_refined point this near
+                                  # (0.30 m lets the road explain the vehicles' lowest 0.3 m)
+  moving_neighbour_radius_m: 1.0  # ... and at least moving_min_neighbours other candidates
+  moving_min_neighbours: 2        # within this radius (paper: 2 within 1 m)
+
+iwu:                      # Iterative Weighted Update f_IWU (§3.3; src/unilips/fusion/iwu.hpp)
+  alpha: 0.7              # paper
+  tau_s: 0.5              # paper: static when P >= tau_s
+  r_max_m: 200            # paper: full-credibility radius of r*
+  correspondence_m: 0.30  # paper: in-branch radius
+  initial_p: 0.5          # ours: tau_s, a map point stays unless the scans speak against it
+  c_unlabelled: 0.5       # ours: C of a never-labelled map point (maximal ambiguity)
+  one_update_per_map_point_per_scan: true  # ours: false = one update per scan point
+  else_search_m: 1.0      # ours: the else-branch updates the nearest map point within this
+  free_space_evidence: false  # ours: true adds P <- alpha P for map points a scan saw through

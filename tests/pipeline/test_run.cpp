@@ -105,6 +105,7 @@ TEST(Run, EmptyFrameIsSkipped) {
   EXPECT_LT((poses[6].translation() - gt[6].translation()).norm(), 0.2);  // predicted
   EXPECT_LT((poses[11].translation() - gt[11].translation()).norm(), 0.2);
   EXPECT_EQ(fs::file_size(out / "mos_init/0000000006.label"), 0u);
+  EXPECT_EQ(fs::file_size(out / "mos/0000000006.label"), 0u);  // the fusion stage skips it too
   fs::remove_all(drive);
   fs::remove_all(out);
 }

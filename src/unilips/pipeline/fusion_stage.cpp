@@ -107,8 +107,9 @@ FusionStageResult runFusion(const io::Sequence& seq,
   });
   r.outputs_s = secondsSince(t0);
   for (std::size_t i = 0; i < n; ++i) {
+    if (scans[i].empty()) continue;  // a skipped frame: its labels cannot be checked
     const auto gt = seq.labels(i);
-    if (!gt || gt->size() != scans[i].size() || scans[i].empty()) continue;
+    if (!gt || gt->size() != scans[i].size()) continue;
     r.has_scores = true;
     if (r.has_semantics) {
       score(propagated[i], *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);

@@ -36,3 +36,23 @@ TEST(Labels, MovableAndMovingSets) {
     }
   }
 }
+
+namespace unilips::core {
+namespace {
+
+TEST(ParseLabel, NamesIdsAndRejects) {
+  EXPECT_EQ(parseLabel("car"), std::optional<uint16_t>(10));
+  EXPECT_EQ(parseLabel("moving-car"), std::optional<uint16_t>(252));
+  EXPECT_EQ(parseLabel("unlabelled"), std::optional<uint16_t>(0));
+  EXPECT_EQ(parseLabel("unlabeled"), std::optional<uint16_t>(0));
+  EXPECT_EQ(parseLabel("40"), std::optional<uint16_t>(40));
+  EXPECT_EQ(parseLabel("0"), std::optional<uint16_t>(0));
+  EXPECT_FALSE(parseLabel("41"));  // not a SemanticKITTI id
+  EXPECT_FALSE(parseLabel("70000"));
+  EXPECT_FALSE(parseLabel("-10"));
+  EXPECT_FALSE(parseLabel("cars"));
+  EXPECT_FALSE(parseLabel(""));
+}
+
+}  // namespace
+}  // namespace unilips::core

@@ -69,6 +69,20 @@ std::string_view labelName(uint16_t id) {
   return "unknown";
 }
 
+std::optional<uint16_t> parseLabel(std::string_view text) {
+  if (text == "unlabeled" || text == "unlabelled") return uint16_t{0};
+  for (const auto& e : kTable)
+    if (e.second == text) return e.first;
+  unsigned long id = 0;
+  if (text.empty() || text.size() > 5) return std::nullopt;
+  for (char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    id = id * 10 + static_cast<unsigned long>(c - '0');
+  }
+  if (id > 0xFFFF || !(id == 0 || isKnownLabel(static_cast<uint16_t>(id)))) return std::nullopt;
+  return static_cast<uint16_t>(id);
+}
+
 const std::vector<uint16_t>& knownLabels() {
   static const std::vector<uint16_t> ids = [] {
     std::vector<uint16_t> v;

@@ -2,6 +2,7 @@
 // SemanticKITTI label ids: every label inside unilips is one of these. A label word is uint32:
 // lower 16 bits the semantic id, upper 16 bits the instance id.
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -34,6 +35,9 @@ inline uint32_t makeLabel(uint16_t semantic, uint16_t instance) {
 bool isKnownLabel(uint16_t id);
 // Human-readable class name ("car", "moving-car", ...); "unknown" for other ids.
 std::string_view labelName(uint16_t id);
+// A SemanticKITTI id from its class name ("car", "moving-car"; "unlabeled" / "unlabelled" = 0)
+// or its decimal id ("10"); empty when the text is neither.
+std::optional<uint16_t> parseLabel(std::string_view text);
 // All known ids in ascending order.
 const std::vector<uint16_t>& knownLabels();
 

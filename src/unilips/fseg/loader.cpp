@@ -22,17 +22,7 @@ void requireFile(const fs::path& path, const char* what) {
 
 uint16_t classId(const YAML::Node& node, const fs::path& path, const std::string& where) {
   const auto text = node.as<std::string>();
-  if (text == "unlabeled" || text == "unlabelled") return 0;
-  for (uint16_t id : core::knownLabels())
-    if (core::labelName(id) == text) return id;
-  try {
-    std::size_t used = 0;
-    const long id = std::stol(text, &used);
-    if (used == text.size() && id >= 0 && id <= 0xFFFF &&
-        (id == 0 || core::isKnownLabel(static_cast<uint16_t>(id))))
-      return static_cast<uint16_t>(id);
-  } catch (const std::exception&) {
-  }
+  if (const auto id = core::parseLabel(text)) return *id;
   throw io::InputError(path, where + ": '" + text + "' is not a SemanticKITTI id or class name");
 }
 

@@ -14,16 +14,7 @@ namespace {
 uint16_t semanticKittiId(const YAML::Node& node, const std::filesystem::path& path,
                          const std::string& where) {
   const auto text = node.as<std::string>();
-  for (uint16_t id : core::knownLabels())
-    if (core::labelName(id) == text) return id;
-  try {
-    std::size_t used = 0;
-    const long id = std::stol(text, &used);
-    if (used == text.size() && id >= 0 && id <= 0xFFFF &&
-        (id == 0 || core::isKnownLabel(static_cast<uint16_t>(id))))
-      return static_cast<uint16_t>(id);
-  } catch (const std::exception&) {
-  }
+  if (const auto id = core::parseLabel(text)) return *id;
   throw InputError(path, where + ": '" + text + "' is not a SemanticKITTI id or class name");
 }
 

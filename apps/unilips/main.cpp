@@ -80,8 +80,8 @@ int main(int argc, char** argv) {
   std::string run_input, run_out, run_config_file;
   auto* run = app.add_subcommand(
       "run",
-      "Run the pipeline stages on a log (so far: odometry, initial moving-object flags, "
-      "mapping, 2D-label lifting)");
+      "Run the pipeline on a log: odometry, moving-object flags, mapping, 2D-label lifting, "
+      "fusion (semantics per scan, moving objects, refined map)");
   run->add_option("--config", run_config_file,
                   "YAML config (see config/default.yaml); options given here win");
   run->add_option("--input", run_input,

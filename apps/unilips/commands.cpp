@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "progress.hpp"
@@ -59,13 +60,61 @@ int runInfo(const fs::path& dir) {
   return 0;
 }
 
+namespace {
+
+// The headline figures of metrics.json, one line per stage (absent keys are skipped).
+void printSummary(const std::string& metrics_json) {
+  const auto m = nlohmann::json::parse(metrics_json);
+  const auto value = [&](const char* key) -> std::string {
+    if (!m.contains(key)) return "-";
+    const std::string k = key;
+    const double v = m[key].get<double>();
+    return k.size() > 2 && k.substr(k.size() - 2) == "_m" ? fmt::format("{:.3f}", v)
+                                                          : fmt::format("{:.2f}", v);
+  };
+  const std::vector<std::pair<std::string, std::vector<std::pair<const char*, const char*>>>> rows =
+      {{"odometry", {{"t_rel %", "odometry.t_rel_pct"}, {"ATE m", "odometry.ate_m"}}},
+       {"mapping", {{"t_rel %", "mapping.t_rel_pct"}, {"ATE m", "mapping.ate_m"}}},
+       {"moving objects", {{"f_mos IoU %", "mos_init.iou"}, {"final IoU %", "mos.iou"}}},
+       {"static map", {{"SA %", "map.sa"}, {"DA %", "map.da"}, {"parked kept %", "map.sa_parked"}}},
+       {"semantics (mIoU %)",
+        {{"lifted", "semantics.miou_lifted"},
+         {"propagated", "semantics.miou_propagated"},
+         {"final", "semantics.miou_final"},
+         {"6 categories", "semantics.cat_miou_final"}}},
+       {"runtime s",
+        {{"odometry", "runtime.odometry_s"},
+         {"f_mos", "runtime.mos_init_s"},
+         {"mapping", "runtime.mapping_s"},
+         {"map", "runtime.static_map_s"},
+         {"lifting", "runtime.lifting_s"},
+         {"fusion", "runtime.fusion_s"}}}};
+  fmt::print("\nsummary (metrics.json has every figure):\n");
+  for (const auto& [stage, figures] : rows) {
+    std::string line = fmt::format("  {:<19}", stage);
+    bool any = false;
+    for (const auto& [name, key] : figures) {
+      any = any || m.contains(key);
+      line += fmt::format("  {} {}", name, value(key));
+    }
+    if (any) fmt::print("{}\n", line);
+  }
+}
+
+}  // namespace
+
 int runRun(const fs::path& input, const fs::path& out, const pipeline::RunConfig& config) {
   std::map<std::string, ProgressBar> bars;
   const pipeline::RunSummary s =
       pipeline::runPipeline(input, out, config, [&](const std::string& stage, int done, int total) {
         bars.try_emplace(stage, stage).first->second.update(done, total);
       });
-  fmt::print("wrote {} ({} frames)\nmetrics.json:\n{}", out.string(), s.frames, s.metrics_json);
+  std::vector<std::string> written;
+  for (const char* sub : {"poses", "mos_init", "map", "seg2d", "lifted", "labels", "mos"})
+    if (fs::exists(out / sub)) written.push_back(std::string(sub) + "/");
+  fmt::print("wrote {} ({} frames): {}, metrics.json, log.txt, run.yaml\n", out.string(), s.frames,
+             fmt::join(written, ", "));
+  printSummary(s.metrics_json);
   return 0;
 }
 

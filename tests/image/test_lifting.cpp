@@ -261,9 +261,20 @@ TEST(Lifting, EgoMotionToTheExposureMovesTheProjection) {
 TEST(Lifting, RejectsMismatchedLabelMaps) {
   const core::Camera cam = testCamera();
   const std::vector<Eigen::Vector3f> pts = {{0, 0, 5}};
-  EXPECT_THROW(lift(pts, {{&cam, cv::Mat(10, 10, CV_16UC1), {}}}), std::invalid_argument);
-  EXPECT_THROW(lift(pts, {{&cam, cv::Mat(480, 640, CV_8UC1), {}}}), std::invalid_argument);
-  EXPECT_THROW(lift(pts, {{nullptr, cv::Mat(480, 640, CV_16UC1), {}}}), std::invalid_argument);
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  EXPECT_THROW(lift(pts, {{&cam, cv::Mat(10, 10, CV_16UC1), I}}), std::invalid_argument);
+  EXPECT_THROW(lift(pts, {{&cam, cv::Mat(480, 640, CV_8UC1), I}}), std::invalid_argument);
+  EXPECT_THROW(lift(pts, {{nullptr, cv::Mat(480, 640, CV_16UC1), I}}), std::invalid_argument);
+}
+
+TEST(Lifting, MovingIdsInLabelMapsLiftAsTheirClass) {
+  const core::Camera cam = testCamera();
+  cv::Mat labels(480, 640, CV_16UC1, cv::Scalar(252));  // moving-car
+  labels.colRange(0, 320).setTo(254);                   // moving-person
+  const std::vector<Eigen::Vector3f> pts = {{1, 0, 10}, {-1, 0, 10}};
+  const LiftResult r = lift(pts, {{&cam, labels, Eigen::Isometry3d::Identity()}});
+  EXPECT_EQ(r.labels[0], 10);
+  EXPECT_EQ(r.labels[1], 30);
 }
 
 }  // namespace

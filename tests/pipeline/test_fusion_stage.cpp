@@ -60,6 +60,10 @@ TEST(FusionStage, PropagationBeatsLiftingIwuKeepsTheStaticWorldMoversAreFound) {
   ASSERT_NE(refined.field("label"), nullptr);
   ASSERT_NE(refined.field("static_probability"), nullptr);
   EXPECT_EQ(refined.xyz.size(), static_cast<std::size_t>(m["map_refined.points"].get<double>()));
-  for (float p : refined.field("static_probability")->f32) ASSERT_GE(p, 0.5f);
+  // M_refined's labels are static classes (movers are found per scan, never in the map).
+  for (uint32_t l : refined.field("label")->u32)
+    ASSERT_TRUE(l == 0 || (core::isKnownLabel(static_cast<uint16_t>(l)) &&
+                           !core::isMoving(static_cast<uint16_t>(l))))
+        << l;
   fs::remove_all(base);
 }

@@ -19,6 +19,8 @@ inline constexpr uint16_t kUnlabeled = 0, kOutlier = 1, kCar = 10, kBicycle = 11
                           kMovingBicyclist = 253, kMovingPerson = 254, kMovingMotorcyclist = 255,
                           kMovingOnRails = 256, kMovingBus = 257, kMovingTruck = 258,
                           kMovingOtherVehicle = 259;
+// SemanticKITTI-MOS label files: 9 = static, 251 = moving (kMoving).
+inline constexpr uint16_t kMosStatic = 9;
 }  // namespace label
 
 inline uint16_t semanticOf(uint32_t word) {

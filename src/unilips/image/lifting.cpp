@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "unilips/core/labels.hpp"
+
 namespace unilips::image {
 namespace {
 
@@ -139,7 +141,8 @@ LiftResult lift(const std::vector<Eigen::Vector3f>& points, const std::vector<Ca
       const int border = borderDistance(px, *view.camera);
       if (border <= best_border[i]) continue;
       best_border[i] = border;
-      r.labels[i] = view.labels.at<uint16_t>(px);
+      // A 2D segmenter cannot see motion: moving-* ids in a label map count as their class.
+      r.labels[i] = core::toStatic(view.labels.at<uint16_t>(px));
       r.camera[i] = static_cast<int8_t>(c);
     }
   }

@@ -14,6 +14,9 @@
 // in its own pixel: an occluder in front of a point covers it, a receding surface or an object
 // beside it only borders it.
 //
+// Labels are lifted as static classes: a moving-* id in a label map counts as its class (motion
+// is the LiDAR branch's to find).
+//
 // Several cameras: a point visible in more than one view takes the label of the view in which
 // it lies farthest from the image border (the most central view, where the segmenter saw the
 // most context); a point occluded in one view and visible in another counts as visible.

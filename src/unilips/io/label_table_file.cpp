@@ -18,10 +18,7 @@ uint16_t semanticKittiId(const YAML::Node& node, const std::filesystem::path& pa
   throw InputError(path, where + ": '" + text + "' is not a SemanticKITTI id or class name");
 }
 
-}  // namespace
-
-core::LabelTable readLabelTable(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "label table not found");
+core::LabelTable parseLabelTable(const std::filesystem::path& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path.string());
@@ -55,6 +52,17 @@ core::LabelTable readLabelTable(const std::filesystem::path& path) {
     return core::LabelTable(name, std::move(entries), fallback);
   } catch (const std::invalid_argument& e) {
     throw InputError(path, e.what());
+  }
+}
+
+}  // namespace
+
+core::LabelTable readLabelTable(const std::filesystem::path& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "label table not found");
+  try {
+    return parseLabelTable(path);
+  } catch (const YAML::Exception& e) {  // a value of the wrong kind (a list where a name goes)
+    throw InputError(path, std::string("malformed label table: ") + e.what());
   }
 }
 

@@ -1,5 +1,6 @@
 #include "unilips/outputs/moving_objects.hpp"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -53,7 +54,7 @@ std::vector<uint8_t> movingObjects(const std::vector<Eigen::Vector3f>& scan_sens
   for (std::size_t j = 0; j < c.index.size(); ++j) {
     // The candidate itself is among its neighbours: "at least n others" = the (n + 1)-th
     // nearest candidate lies within the radius (a k-NN query: dense clusters stay cheap).
-    const auto k = static_cast<std::size_t>(config.min_neighbours) + 1;
+    const auto k = static_cast<std::size_t>(std::max(0, config.min_neighbours)) + 1;
     const auto nn = c.tree.knn(c.tree.points()[j], k);
     moving[c.index[j]] = nn.size() == k && nn.back().distance_sq <= r * r;
   }

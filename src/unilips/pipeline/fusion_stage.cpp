@@ -1,21 +1,16 @@
 #include "unilips/pipeline/fusion_stage.hpp"
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 
 #include "unilips/core/labels.hpp"
 #include "unilips/fusion/map_index.hpp"
+#include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // Scores one scan's labels against the truth, over all points and over those in view (points
 // the lifting saw: a non-zero lifted label, or a zero one inside an image -- the image stage
@@ -83,9 +78,9 @@ FusionStageResult runFusion(const io::Sequence& seq,
   r.labels.resize(n);
   r.moving.resize(n);
   std::vector<std::vector<uint16_t>> propagated(n);
-  std::atomic<int> done{0};
-  // Frames are independent: in parallel (the map indices are read-only).
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+  // Frames are independent: in parallel (the map indices are read-only), in batches so that
+  // progress is reported from this thread.
+  const auto frameOutputs = [&](std::size_t i) {
     // Per-scan semantics: read off the propagated map M (before the IWU) and off M_refined.
     propagated[i].assign(scans[i].size(), 0);
     r.labels[i].assign(scans[i].size(), 0);
@@ -101,10 +96,12 @@ FusionStageResult runFusion(const io::Sequence& seq,
     }
     r.moving[i] = outputs::movingObjects(scans[i], poses[i], refined, config.moving);
     outputs::labelMovingPoints(scans[i], r.moving[i], r.labels[i], config.moving);
-    if (progress && tbb::this_task_arena::current_thread_index() == 0)
-      progress("outputs", done.load(), static_cast<int>(n));
-    ++done;
-  });
+  };
+  constexpr std::size_t kBatch = 8;
+  for (std::size_t b = 0; b < n; b += kBatch) {
+    if (progress) progress("outputs", static_cast<int>(b), static_cast<int>(n));
+    tbb::parallel_for(b, std::min(n, b + kBatch), frameOutputs);
+  }
   r.outputs_s = secondsSince(t0);
   for (std::size_t i = 0; i < n; ++i) {
     if (scans[i].empty()) continue;  // a skipped frame: its labels cannot be checked

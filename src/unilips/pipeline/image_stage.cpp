@@ -78,7 +78,8 @@ ImageStageResult runImageStage(const io::Sequence& seq,
       any = any || !maps[c].empty();
     }
     if (!any) ++r.frames_without_maps;
-    const auto& points = i < scans.size() ? scans[i] : std::vector<Eigen::Vector3f>{};
+    static const std::vector<Eigen::Vector3f> kNoPoints;
+    const auto& points = i < scans.size() ? scans[i] : kNoPoints;
     if (points.empty() || !any) {
       r.lifted[i].assign(points.size(), 0);
       r.in_view[i].assign(points.size(), 0);
@@ -89,9 +90,9 @@ ImageStageResult runImageStage(const io::Sequence& seq,
     r.points_occluded += lifted.occluded;
     r.points_labelled += static_cast<std::size_t>(
         std::count_if(lifted.labels.begin(), lifted.labels.end(), [](uint16_t l) { return l; }));
+    const auto eval_start = std::chrono::steady_clock::now();
     const auto gt = seq.labels(i);
     if (gt && gt->size() == points.size()) {
-      const auto eval_start = std::chrono::steady_clock::now();
       r.has_scores = true;
       const image::LiftResult raw = liftFrame(seq, i, points, maps, T_world_scan, no_mask);
       for (std::size_t k = 0; k < points.size(); ++k) {
@@ -100,9 +101,8 @@ ImageStageResult runImageStage(const io::Sequence& seq,
         r.with_mask.add(lifted.labels[k], truth);
         r.without_mask.add(raw.labels[k], truth);
       }
-      eval_s +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
     }
+    eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
     r.lifted[i] = lifted.labels;
     r.in_view[i].resize(points.size());
     for (std::size_t k = 0; k < points.size(); ++k)

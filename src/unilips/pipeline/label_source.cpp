@@ -53,8 +53,11 @@ cv::Mat EnsembleLabelSource::labels(std::size_t camera, std::size_t frame) const
   const cv::Mat bgr = seq_.image(camera, frame);  // throws InputError naming the image
   const core::Camera& cam = seq_.cameras().at(camera);
   if (bgr.cols != cam.width || bgr.rows != cam.height)
-    throw io::InputError(seq_.root(), "image " + seq_.frameName(frame) + " of " + cam.name +
-                                          " is not the calibrated size");
+    throw io::InputError(seq_.root(), cam.name + " image " + seq_.frameName(frame) + " is " +
+                                          std::to_string(bgr.cols) + "x" +
+                                          std::to_string(bgr.rows) + ", the calibration says " +
+                                          std::to_string(cam.width) + "x" +
+                                          std::to_string(cam.height));
   return ensemble_.segment(bgr);
 }
 

@@ -9,16 +9,9 @@
 #include "unilips/core/se3.hpp"
 #include "unilips/io/error.hpp"
 #include "unilips/odometry/deskew.hpp"
+#include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
-namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
 odometry::FrameInput frameTiming(const io::Sequence& seq, std::size_t i) {
   odometry::FrameInput in;
   if (const auto sweep = seq.sweepTimes(i)) {

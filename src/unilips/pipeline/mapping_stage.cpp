@@ -3,16 +3,9 @@
 #include <chrono>
 
 #include "unilips/core/labels.hpp"
+#include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
-namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
 eval::MapScores scoreMap(const io::Sequence& seq,
                          const std::vector<std::vector<Eigen::Vector3f>>& scans,
                          const std::vector<Eigen::Isometry3d>& poses,

@@ -11,6 +11,7 @@
 #include "unilips/io/ply.hpp"
 #include "unilips/io/poses_file.hpp"
 #include "unilips/pipeline/metrics.hpp"
+#include "unilips/pipeline/run_yaml.hpp"
 
 namespace unilips::pipeline {
 namespace fs = std::filesystem;
@@ -26,7 +27,7 @@ void writeFusionOutputs(const fs::path& tmp, const io::Sequence& seq, const mapp
                       std::vector<uint32_t>(f.labels[i].begin(), f.labels[i].end()));
     std::vector<uint32_t> mos(f.moving[i].size());
     for (std::size_t k = 0; k < mos.size(); ++k)
-      mos[k] = f.moving[i][k] ? core::label::kMoving : 9;  // SemanticKITTI-MOS: 9 static
+      mos[k] = f.moving[i][k] ? core::label::kMoving : core::label::kMosStatic;
     io::writeLabels(tmp / "mos" / name, mos);
   }
   std::vector<Eigen::Vector3f> xyz;
@@ -92,7 +93,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   for (std::size_t i = 0; i < seq->numFrames(); ++i) {
     std::vector<uint32_t> words(lidar.moving[i].size());
     for (std::size_t k = 0; k < words.size(); ++k)
-      words[k] = lidar.moving[i][k] ? core::label::kMoving : 9;  // SemanticKITTI-MOS: 9 static
+      words[k] = lidar.moving[i][k] ? core::label::kMoving : core::label::kMosStatic;
     io::writeLabels(tmp / "mos_init" / (seq->frameName(i) + ".label"), words);
   }
   if (progress) progress("mapping", 0, 1);
@@ -135,27 +136,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                   lidar.frames_with_imu, lidar.mos_s, mapped.mapping_s,
                   mapped.refined.keyframes.size(), mapped.refined.loops.size(), mapped.map_s,
                   mapped.map.points.size(), imageLogLines(lifted) + fusionLogLines(fused)));
-  const auto& o = config.lidar.odometry;
-  const auto& m = config.lidar.mos;
-  const auto& li = config.image.lifting;
-  io::writeTextAtomic(
-      tmp / "run.yaml",
-      fmt::format(
-          "# unilips run: resolved configuration\nversion: 0.1.0\ninput: {}\n"
-          "odometry:\n  max_range_m: {}\n  min_range_m: {}\n  voxel_m: {}\n"
-          "  ground_as_plane: {}\n  use_imu: {}\nmos:\n  window: {}\n"
-          "  free_space_margin_m: {}\n  min_conflicts: {}\n"
-          "labels2d:\n  source: {}\n  folder: {}\n  table: {}\n"
-          "lifting:\n  occlusion_mask: {}\n  visibility_rule: {}\n  visibility_margin_m: {}\n"
-          "  neighbourhood_half_width_px: {}\n  neighbourhood_half_height_px: {}\n"
-          "  visibility_margin_per_m: {}\n  min_depth_m: {}\n  compensate_ego_motion: {}\n",
-          fs::absolute(input).string(), o.max_range_m, o.min_range_m, o.voxel_m, o.ground_as_plane,
-          config.lidar.use_imu, m.window, m.free_space_margin_m, m.min_conflicts,
-          config.image.labels.source, config.image.labels.folder.string(),
-          config.image.labels.table.string(), li.occlusion_mask,
-          li.rule == image::VisibilityRule::kPaper ? "paper" : "surrounded", li.visibility_margin_m,
-          li.neighbourhood_half_width_px, li.neighbourhood_half_height_px,
-          li.visibility_margin_per_m, li.min_depth_m, config.image.compensate_ego_motion));
+  io::writeTextAtomic(tmp / "run.yaml", runYaml(input, config));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);
   guard.done = true;

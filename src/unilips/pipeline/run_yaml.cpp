@@ -1,0 +1,65 @@
+#include "unilips/pipeline/run_yaml.hpp"
+
+#include <fmt/format.h>
+
+namespace unilips::pipeline {
+namespace {
+
+// The fusion:, iwu: and fseg: sections.
+std::string fusionYaml(const RunConfig& c) {
+  const auto& f = c.fusion;
+  const auto& w = f.iwu;
+  const auto& e = c.image.labels.ensemble_files;
+  const auto& ec = c.image.labels.ensemble;
+  std::string closed_set;
+  for (const auto& cs : e.closed_set)
+    closed_set += fmt::format("\n    - {{model: \"{}\", label_table: \"{}\"}}", cs.model.string(),
+                              cs.label_table.string());
+  return fmt::format(
+      "fusion:\n  accumulate: {}\n  propagate: {}\n  accumulation_radius_m: {}\n"
+      "  propagation_radius_m: {}\n  semantics_correspondence_m: {}\n"
+      "  moving_no_correspondence_m: {}\n  moving_neighbour_radius_m: {}\n"
+      "  moving_min_neighbours: {}\niwu:\n  alpha: {}\n  tau_s: {}\n  r_max_m: {}\n"
+      "  correspondence_m: {}\n  initial_p: {}\n  c_unlabelled: {}\n"
+      "  one_update_per_map_point_per_scan: {}\n  else_search_m: {}\n"
+      "  free_space_evidence: {}\nfseg:\n  mask_generator: \"{}\"\n  closed_set:{}\n"
+      "  captioner: \"{}\"\n  image_text_scorer: \"{}\"\n  text_embeddings: \"{}\"\n"
+      "  pixel_scorer: \"{}\"\n  pixel_text_embeddings: \"{}\"\n  vocabulary: \"{}\"\n"
+      "  top_k: {}\n  tight_crop_scale: {}\n  caption_crop_scale: {}\n  pixel_crop_scale: {}\n"
+      "  min_crop_px: {}\n  mask_downsample: {}\n  min_mask_pixels: {}\n  num_threads: {}\n",
+      f.accumulate, f.propagate, f.accumulation.max_correspondence_m, f.propagation.radius_m,
+      f.semantics.correspondence_m, f.moving.no_correspondence_m, f.moving.neighbour_radius_m,
+      f.moving.min_neighbours, w.alpha, w.tau_s, w.r_max_m, w.correspondence_m, w.initial_p,
+      w.c_unlabelled, w.one_update_per_map_point_per_scan, w.else_search_m, w.free_space_evidence,
+      e.mask_generator.string(), closed_set.empty() ? std::string(" []") : closed_set,
+      e.captioner.string(), e.image_text_scorer.string(), e.text_embeddings.string(),
+      e.pixel_scorer.string(), e.pixel_text_embeddings.string(), e.vocabulary.string(), ec.top_k,
+      ec.tight_crop_scale, ec.caption_crop_scale, ec.pixel_crop_scale, ec.min_crop_px,
+      ec.mask_downsample, ec.min_mask_pixels, ec.num_threads);
+}
+
+}  // namespace
+
+std::string runYaml(const std::filesystem::path& input, const RunConfig& config) {
+  const auto& o = config.lidar.odometry;
+  const auto& m = config.lidar.mos;
+  const auto& li = config.image.lifting;
+  return fmt::format(
+      "# unilips run: resolved configuration\nversion: 0.1.0\ninput: {}\n"
+      "odometry:\n  max_range_m: {}\n  min_range_m: {}\n  voxel_m: {}\n"
+      "  ground_as_plane: {}\n  use_imu: {}\nmos:\n  window: {}\n"
+      "  free_space_margin_m: {}\n  min_conflicts: {}\n"
+      "labels2d:\n  source: {}\n  folder: {}\n  table: {}\n"
+      "lifting:\n  occlusion_mask: {}\n  visibility_rule: {}\n  visibility_margin_m: {}\n"
+      "  neighbourhood_half_width_px: {}\n  neighbourhood_half_height_px: {}\n"
+      "  visibility_margin_per_m: {}\n  min_depth_m: {}\n  compensate_ego_motion: {}\n{}",
+      std::filesystem::absolute(input).string(), o.max_range_m, o.min_range_m, o.voxel_m,
+      o.ground_as_plane, config.lidar.use_imu, m.window, m.free_space_margin_m, m.min_conflicts,
+      config.image.labels.source, config.image.labels.folder.string(),
+      config.image.labels.table.string(), li.occlusion_mask,
+      li.rule == image::VisibilityRule::kPaper ? "paper" : "surrounded", li.visibility_margin_m,
+      li.neighbourhood_half_width_px, li.neighbourhood_half_height_px, li.visibility_margin_per_m,
+      li.min_depth_m, config.image.compensate_ego_motion, fusionYaml(config));
+}
+
+}  // namespace unilips::pipeline

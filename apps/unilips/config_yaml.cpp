@@ -57,8 +57,8 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
                    l.source = n.as<std::string>();
                    if (l.source != "auto" && l.source != "folder" && l.source != "ensemble" &&
                        l.source != "simulator" && l.source != "none")
-                     throw std::invalid_argument("'" + l.source +
-                                                 "' is not auto, folder, ensemble, simulator or none");
+                     throw std::invalid_argument(
+                         "'" + l.source + "' is not auto, folder, ensemble, simulator or none");
                  }},
                 {"folder", [&](const YAML::Node& n) { l.folder = path(n); }},
                 {"table", [&](const YAML::Node& n) { l.table = path(n); }}});
@@ -109,9 +109,9 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
         [&](const YAML::Node& n) { fu.moving.neighbour_radius_m = n.as<double>(); }},
        {"moving_min_neighbours",
         [&](const YAML::Node& n) { fu.moving.min_neighbours = n.as<int>(); }}});
-  for (const double r : {fu.accumulation.max_correspondence_m, fu.propagation.radius_m,
-                         fu.semantics.correspondence_m, fu.moving.no_correspondence_m,
-                         fu.moving.neighbour_radius_m})
+  for (const double r :
+       {fu.accumulation.max_correspondence_m, fu.propagation.radius_m,
+        fu.semantics.correspondence_m, fu.moving.no_correspondence_m, fu.moving.neighbour_radius_m})
     if (!(r > 0)) throw io::InputError(file, "fusion: every radius must be > 0");
   if (fu.moving.min_neighbours < 0)
     throw io::InputError(file, "fusion.moving_min_neighbours must be >= 0");

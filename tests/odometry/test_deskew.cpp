@@ -28,7 +28,8 @@ TEST(Deskew, UndoesConstantTwistMotion) {
 
 TEST(Deskew, GyroRotationIntegratesAConstantRate) {
   std::vector<core::ImuSample> imu;
-  for (int k = 0; k <= 40; ++k) imu.push_back({k * 0.01, Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d::Zero()});
+  for (int k = 0; k <= 40; ++k)
+    imu.push_back({k * 0.01, Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d::Zero()});
   Eigen::Matrix3d R;
   ASSERT_TRUE(odometry::gyroRotation(imu, 0.105, 0.1, Eigen::Matrix3d::Identity(), R));
   EXPECT_NEAR(Eigen::AngleAxisd(R).angle(), 0.05, 1e-9);

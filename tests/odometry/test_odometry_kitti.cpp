@@ -11,8 +11,8 @@
 using namespace unilips;
 
 namespace {
-const std::filesystem::path kDrive = std::filesystem::path(UNILIPS_DATA_DIR) /
-                                     "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
+const std::filesystem::path kDrive =
+    std::filesystem::path(UNILIPS_DATA_DIR) / "kitti_raw/2011_09_26/2011_09_26_drive_0013_sync";
 }
 
 TEST(OdometryKitti, Drive0013MatchesOxts) {
@@ -25,9 +25,10 @@ TEST(OdometryKitti, Drive0013MatchesOxts) {
   eval::OdometryEvalConfig cfg;
   cfg.lengths_m = {10};
   const auto e = eval::evaluateOdometry(est, ref, cfg);
-  std::printf("KITTI 0013 (40 frames, %.1f m): ATE %.3f m, t_rel(10 m) %.2f %%, final drift %.2f %%"
-              " (KISS-ICP on this machine: 0.089 m, 2.88 %%, 2.5 %%)\n",
-              e.path_length_m, e.ate_m, e.t_rel_pct, e.final_drift_pct);
+  std::printf(
+      "KITTI 0013 (40 frames, %.1f m): ATE %.3f m, t_rel(10 m) %.2f %%, final drift %.2f %%"
+      " (KISS-ICP on this machine: 0.089 m, 2.88 %%, 2.5 %%)\n",
+      e.path_length_m, e.ate_m, e.t_rel_pct, e.final_drift_pct);
   EXPECT_LE(e.ate_m, 0.15);
   EXPECT_LE(e.t_rel_pct, 3.0);
 }

@@ -51,8 +51,9 @@ TEST(OdometrySim, UrbanWithoutAndWithImu) {
   static Cleanup cleanup;
   const auto no_imu = runOn(false);
   const auto imu = runOn(true);
-  std::printf("sim urban 40 frames: no IMU t_rel %.3f %% ATE %.3f m | IMU t_rel %.3f %% ATE %.3f m\n",
-              no_imu.t_rel_pct, no_imu.ate_m, imu.t_rel_pct, imu.ate_m);
+  std::printf(
+      "sim urban 40 frames: no IMU t_rel %.3f %% ATE %.3f m | IMU t_rel %.3f %% ATE %.3f m\n",
+      no_imu.t_rel_pct, no_imu.ate_m, imu.t_rel_pct, imu.ate_m);
   EXPECT_LE(no_imu.t_rel_pct, 1.0);
   EXPECT_LE(no_imu.ate_m, 0.5);
   EXPECT_LE(imu.t_rel_pct, 1.0);

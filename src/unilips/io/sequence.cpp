@@ -1,10 +1,10 @@
 #include "unilips/io/sequence.hpp"
 
 #include <algorithm>
-#include <stdexcept>
-#include <string>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "unilips/io/error.hpp"
 #include "unilips/io/kitti_odometry.hpp"

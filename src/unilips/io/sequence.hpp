@@ -39,7 +39,7 @@ class Sequence {
     (void)camera, (void)i;
     return std::nullopt;
   }
-  virtual const std::vector<core::ImuSample>& imu() const = 0;         // all samples, sorted
+  virtual const std::vector<core::ImuSample>& imu() const = 0;  // all samples, sorted
   // IMU -> LiDAR extrinsic (maps IMU-frame vectors into the LiDAR frame); identity without IMU.
   virtual Eigen::Isometry3d T_lidar_imu() const { return Eigen::Isometry3d::Identity(); }
   // Reference trajectory T_lidar0_lidari per frame (KITTI raw: OXTS interpolated at frame

@@ -73,14 +73,19 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
   tbb::parallel_sort(keyed.begin(), keyed.end());
   sorted_.resize(points.size());
   original_.resize(points.size());
-  for (std::size_t s = 0; s < keyed.size(); ++s) {
-    original_[s] = keyed[s].second;
-    sorted_[s] = points[static_cast<std::size_t>(keyed[s].second)];
+  // The gather is independent per slot (and touches fresh memory: in parallel); the cell
+  // boundaries follow in one sequential pass over the keys.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const auto& r) {
+    for (std::size_t s = r.begin(); s != r.end(); ++s) {
+      original_[s] = keyed[s].second;
+      sorted_[s] = points[static_cast<std::size_t>(keyed[s].second)];
+    }
+  });
+  for (std::size_t s = 0; s < keyed.size(); ++s)
     if (s == 0 || keyed[s].first != keyed[s - 1].first) {
       cell_key_.push_back(keyed[s].first);
       cell_begin_.push_back(static_cast<uint32_t>(s));
     }
-  }
   cell_begin_.push_back(static_cast<uint32_t>(points.size()));
   for (const uint64_t key : cell_key_)
     for (int a = 0; a < 3; ++a) {

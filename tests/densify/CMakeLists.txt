@@ -1,0 +1,3 @@
+unilips_test(test_densify
+  SOURCES test_occlusion_culling.cpp test_dense_frame.cpp test_depth_map.cpp
+  DEPS unilips::densify)

@@ -16,6 +16,7 @@ struct Box3 {
   int track_id = -1;   // -1: not tracked
   double score = 1;    // confidence in [0, 1]; predictions are ranked by it
   int num_points = 0;  // LiDAR points inside (ground truth without points is not scored)
+  bool moving = false; // attribute: the object moves at this time
 };
 
 }  // namespace unilips::core

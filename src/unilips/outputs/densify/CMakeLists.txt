@@ -2,5 +2,5 @@
 # occlusion culling -> dense scans and depth maps. Namespace unilips::densify.
 unilips_module(densify
   SOURCES occlusion_culling.cpp dense_frame.cpp depth_map.cpp
-  DEPS unilips::core
+  DEPS unilips::core opencv::core
   PRIVATE_DEPS TBB::tbb)

@@ -1,1 +1,151 @@
-// placeholder
+#include "unilips/outputs/densify/occlusion_culling.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+namespace unilips::densify {
+namespace {
+
+constexpr double kPiD = 3.14159265358979323846;
+constexpr float kPi = static_cast<float>(kPiD);
+constexpr uint32_t kNoBin = std::numeric_limits<uint32_t>::max();
+constexpr std::size_t kGrain = 16384;  // points per parallel task
+
+// atan2 from the odd polynomial of atan on [0, 1] (Abramowitz & Stegun 4.4.49, |error| < 1e-5
+// rad, far below a bin) with octant folding; a few times faster than std::atan2.
+float approxAtan2(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float big = std::max(ax, ay);
+  if (big == 0.f) return 0.f;
+  const float t = std::min(ax, ay) / big, s = t * t;
+  float a =
+      t * (0.9998660f + s * (-0.3302995f + s * (0.1801410f + s * (-0.0851330f + s * 0.0208351f))));
+  if (ay > ax) a = 0.5f * kPi - a;
+  if (x < 0.f) a = kPi - a;
+  return y < 0.f ? -a : a;
+}
+
+// Spherical bins: azimuth columns wrap at ±180 deg, elevation rows cover -90..90 deg.
+struct BinGrid {
+  int cols = 0, rows = 0;
+  float cols_per_rad = 0, rows_per_rad = 0;
+
+  explicit BinGrid(const CullingConfig& c) {
+    const double az = c.azimuth_bin_deg * kPiD / 180.0, el = c.elevation_bin_deg * kPiD / 180.0;
+    cols = static_cast<int>(std::ceil(2.0 * kPiD / az - 1e-9));
+    rows = static_cast<int>(std::ceil(kPiD / el - 1e-9));
+    cols_per_rad = static_cast<float>(1.0 / az);
+    rows_per_rad = static_cast<float>(1.0 / el);
+  }
+  std::size_t size() const { return static_cast<std::size_t>(cols) * rows; }
+
+  uint32_t binOf(const Eigen::Vector3f& p) const {
+    const float horizontal = std::sqrt(p.x() * p.x() + p.y() * p.y());
+    int col = static_cast<int>((approxAtan2(p.y(), p.x()) + kPi) * cols_per_rad);
+    int row = static_cast<int>((approxAtan2(p.z(), horizontal) + 0.5f * kPi) * rows_per_rad);
+    if (col >= cols) col -= cols;  // +180 deg is the same column as -180 deg
+    col = std::clamp(col, 0, cols - 1);
+    row = std::clamp(row, 0, rows - 1);
+    return static_cast<uint32_t>(row) * static_cast<uint32_t>(cols) + static_cast<uint32_t>(col);
+  }
+};
+
+void validate(const CullingConfig& c) {
+  auto bad_bin = [](double deg) { return !(deg > 0.0 && deg <= 360.0); };
+  if (bad_bin(c.azimuth_bin_deg) || bad_bin(c.elevation_bin_deg))
+    throw std::invalid_argument("visibleMask: bin sizes must lie in (0, 360] deg");
+  if (!(c.alpha >= 0.0) || !(c.base_m >= 0.0) || !(c.fixed_threshold_m >= 0.0) ||
+      !(c.zbuffer_epsilon_m >= 0.0))
+    throw std::invalid_argument("visibleMask: thresholds must be >= 0");
+}
+
+// Positive floats order like their bit patterns, so an atomic integer min is a float min.
+uint32_t bitsOf(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+float floatOf(uint32_t u) {
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+
+void atomicMin(std::atomic<uint32_t>& slot, uint32_t value) {
+  uint32_t current = slot.load(std::memory_order_relaxed);
+  while (value < current &&
+         !slot.compare_exchange_weak(current, value, std::memory_order_relaxed)) {
+  }
+}
+
+}  // namespace
+
+double cullingTolerance(const CullingConfig& c, double range_m) {
+  switch (c.rule) {
+    case CullingRule::none:
+      return std::numeric_limits<double>::infinity();
+    case CullingRule::fixed:
+      return c.fixed_threshold_m;
+    case CullingRule::adaptive:
+      return c.base_m + c.alpha * range_m;
+    case CullingRule::zbuffer:
+      return c.zbuffer_epsilon_m;
+  }
+  return 0.0;
+}
+
+std::vector<uint8_t> visibleMask(const std::vector<Eigen::Vector3f>& points,
+                                 const CullingConfig& config) {
+  const std::size_t n = points.size();
+  if (config.rule == CullingRule::none) return std::vector<uint8_t>(n, 1);
+  validate(config);
+  const BinGrid grid(config);
+  const auto min_range = static_cast<float>(config.min_range_m);
+
+  // Pass 1: bin and range of every point.
+  std::vector<uint32_t> bin(n);
+  std::vector<float> range(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
+    for (std::size_t i = block.begin(); i != block.end(); ++i) {
+      const Eigen::Vector3f& p = points[i];
+      const float r = p.norm();
+      range[i] = r;
+      bin[i] = (std::isfinite(r) && r >= min_range) ? grid.binOf(p) : kNoBin;
+    }
+  });
+
+  // Pass 2: r_min per bin.
+  std::vector<std::atomic<uint32_t>> r_min(grid.size());
+  const uint32_t kEmpty = bitsOf(std::numeric_limits<float>::infinity());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, r_min.size(), 1 << 16),
+                    [&](const auto& block) {
+                      for (std::size_t b = block.begin(); b != block.end(); ++b)
+                        r_min[b].store(kEmpty, std::memory_order_relaxed);
+                    });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
+    for (std::size_t i = block.begin(); i != block.end(); ++i)
+      if (bin[i] != kNoBin) atomicMin(r_min[bin[i]], bitsOf(range[i]));
+  });
+
+  // Pass 3: the rule, r <= r_min + T(r) for the adaptive one (§3.4).
+  std::vector<uint8_t> mask(n, 0);
+  const auto alpha = static_cast<float>(config.rule == CullingRule::adaptive ? config.alpha : 0.0);
+  const auto base = static_cast<float>(cullingTolerance(config, 0.0));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
+    for (std::size_t i = block.begin(); i != block.end(); ++i) {
+      if (bin[i] == kNoBin) continue;
+      const float nearest = floatOf(r_min[bin[i]].load(std::memory_order_relaxed));
+      mask[i] = range[i] <= nearest + base + alpha * range[i] ? 1 : 0;
+    }
+  });
+  return mask;
+}
+
+}  // namespace unilips::densify

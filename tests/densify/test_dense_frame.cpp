@@ -1,1 +1,209 @@
-// placeholder
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "unilips/outputs/densify/dense_frame.hpp"
+
+namespace {
+
+using unilips::densify::DenseFrame;
+using unilips::densify::DenseFrameConfig;
+using unilips::densify::densifyFrame;
+using unilips::densify::MapCrop;
+using unilips::densify::PlacedObject;
+using unilips::densify::PointSource;
+using unilips::densify::StaticMapTiles;
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d pose(double x, double y, double z, double yaw, double roll) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return T;
+}
+
+TEST(DenseFrameTiles, GatherEqualsABruteForceRangeCrop) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> xy(-600.f, 600.f), z(-10.f, 40.f);
+  std::vector<Eigen::Vector3f> world(200000);
+  std::vector<uint16_t> labels(world.size());
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    world[i] = Eigen::Vector3f(xy(rng), xy(rng), z(rng));
+    labels[i] = static_cast<uint16_t>(i % 300);
+  }
+  const std::vector<Eigen::Isometry3d> poses = {
+      pose(0, 0, 0, 0, 0), pose(-413.7, 250.2, 3.5, 1.1, 0.05), pose(575, -590, -2, -2.5, 0),
+      pose(25.0, -50.0, 1.0, 0.3, -0.02)};  // the last sits on tile corners
+  for (double tile_m : {7.0, 25.0, 5000.0}) {
+    const StaticMapTiles map(world, labels, tile_m);
+    ASSERT_EQ(map.size(), world.size());
+    for (const Eigen::Isometry3d& T : poses) {
+      for (double range : {0.0, 40.0, 250.0}) {
+        SCOPED_TRACE(testing::Message() << "tile " << tile_m << " range " << range);
+        std::vector<uint32_t> expected;
+        const Eigen::Vector3d t = T.translation();
+        for (std::size_t i = 0; i < world.size(); ++i)
+          if ((world[i].cast<double>() - t).squaredNorm() <= range * range)
+            expected.push_back(static_cast<uint32_t>(i));
+        const MapCrop crop = map.gather(T, range);
+        ASSERT_EQ(crop.points_sensor.size(), crop.indices.size());
+        ASSERT_EQ(crop.labels.size(), crop.indices.size());
+        std::vector<uint32_t> got = crop.indices;
+        std::sort(got.begin(), got.end());
+        EXPECT_EQ(got, expected);
+        const Eigen::Isometry3d T_lidar_world = T.inverse();
+        for (std::size_t k = 0; k < crop.indices.size(); ++k) {
+          const uint32_t i = crop.indices[k];
+          const Eigen::Vector3d want = T_lidar_world * world[i].cast<double>();
+          EXPECT_LT((crop.points_sensor[k].cast<double>() - want).norm(), 1e-4);
+          EXPECT_EQ(crop.labels[k], labels[i]);
+        }
+      }
+    }
+  }
+}
+
+TEST(DenseFrameTiles, DropsNonFinitePointsAndChecksItsInput) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const StaticMapTiles map({{1.f, 0.f, 0.f}, {nan, 0.f, 0.f}, {2.f, 0.f, 0.f}}, {5, 6, 7});
+  EXPECT_EQ(map.size(), 2u);
+  const MapCrop crop = map.gather(Eigen::Isometry3d::Identity(), 10.0);
+  EXPECT_EQ(crop.indices, (std::vector<uint32_t>{0, 2}));
+  EXPECT_EQ(crop.labels, (std::vector<uint16_t>{5, 7}));
+  EXPECT_THROW(StaticMapTiles({{1.f, 0.f, 0.f}}, {1, 2}), std::invalid_argument);
+  EXPECT_THROW(StaticMapTiles({{1.f, 0.f, 0.f}}, {}, 0.0), std::invalid_argument);
+}
+
+// Direction at the centre of spherical bin (col, row) of the default 0.2 x 0.2 deg grid: bin
+// borders are 0.1 deg away, so the expected culling below is exact, not up to quantisation.
+Eigen::Vector3d binCentre(int col, int row) {
+  const double step = 0.2 * kPi / 180.0;
+  const double az = -kPi + (col + 0.5) * step, el = -0.5 * kPi + (row + 0.5) * step;
+  return Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+}
+
+constexpr int kCol0 = 900, kRow0 = 440;  // just left of straight ahead, just below the horizon
+
+// Sensor-frame scene on a 40 x 20 block of bins (columns c = kCol0 + 0..39):
+//  raw scan: c < 10 at 15 m; map: every c at 30 m, plus copies of the raw points at 15 m and one
+//  point at 300 m (beyond max_range); object (its frame = the sensor frame shifted by 2 m along
+//  x): 10 <= c < 20 at 20 m (in front of the map) and c < 5 at 25 m (behind the raw scan).
+struct Scene {
+  std::vector<Eigen::Vector3f> raw, map_sensor;
+  std::vector<float> raw_intensity;
+  std::vector<uint16_t> raw_labels, map_labels;
+  PlacedObject object;
+};
+
+Scene scene() {
+  Scene s;
+  s.object.label = 252;
+  s.object.T_sensor_object = Eigen::Isometry3d::Identity();
+  s.object.T_sensor_object.translation() = Eigen::Vector3d(2.0, 0.0, 0.0);
+  for (int c = 0; c < 40; ++c) {
+    for (int r = 0; r < 20; ++r) {
+      const Eigen::Vector3d d = binCentre(kCol0 + c, kRow0 + r);
+      if (c < 10) {
+        s.raw.push_back((15.0 * d).cast<float>());
+        s.raw_intensity.push_back(0.5f + 0.01f * static_cast<float>(c));
+        s.raw_labels.push_back(50);
+        s.map_sensor.push_back((15.0 * d).cast<float>());
+        s.map_labels.push_back(50);
+      }
+      s.map_sensor.push_back((30.0 * d).cast<float>());
+      s.map_labels.push_back(70);
+      if (c >= 10 && c < 20)
+        s.object.points_object.push_back((20.0 * d).cast<float>() - Eigen::Vector3f(2.f, 0.f, 0.f));
+      if (c < 5)
+        s.object.points_object.push_back((25.0 * d).cast<float>() - Eigen::Vector3f(2.f, 0.f, 0.f));
+    }
+  }
+  s.map_sensor.push_back((300.0 * binCentre(kCol0 + 30, kRow0)).cast<float>());
+  s.map_labels.push_back(80);
+  return s;
+}
+
+TEST(DenseFrame, KeepsRawCullsWhatIsBehindAndPlacesObjectsByTheirPose) {
+  const Scene s = scene();
+  const Eigen::Isometry3d T_world_lidar = pose(1000.3, -520.7, 12.1, 0.65, 0.02);
+  std::vector<Eigen::Vector3f> map_world;
+  for (const Eigen::Vector3f& p : s.map_sensor)
+    map_world.push_back((T_world_lidar * p.cast<double>()).cast<float>());
+  const StaticMapTiles map(map_world, s.map_labels);
+  const DenseFrame f = densifyFrame(map, T_world_lidar, s.raw, s.raw_intensity, s.raw_labels,
+                                    {s.object}, DenseFrameConfig{});
+  ASSERT_EQ(f.intensity.size(), f.points.size());
+  ASSERT_EQ(f.labels.size(), f.points.size());
+  ASSERT_EQ(f.source.size(), f.points.size());
+
+  // Raw first, unchanged.
+  ASSERT_GE(f.points.size(), s.raw.size());
+  for (std::size_t i = 0; i < s.raw.size(); ++i) {
+    EXPECT_EQ(f.points[i], s.raw[i]);
+    EXPECT_EQ(f.intensity[i], s.raw_intensity[i]);
+    EXPECT_EQ(f.labels[i], s.raw_labels[i]);
+    EXPECT_EQ(f.source[i], static_cast<uint8_t>(PointSource::raw));
+  }
+  // Map: the 15 m copies of the raw points (200) and the 30 m points of columns 20..39 (400);
+  // columns 0..9 are behind the raw scan, 10..19 behind the object; 300 m is out of range.
+  // Object: columns 10..19 at 20 m (200); its 25 m points behind the raw scan are culled.
+  std::size_t map15 = 0, map30 = 0, object = 0;
+  for (std::size_t i = s.raw.size(); i < f.points.size(); ++i) {
+    const double r = f.points[i].cast<double>().norm();
+    EXPECT_EQ(f.intensity[i], 0.f);
+    if (f.source[i] == static_cast<uint8_t>(PointSource::map)) {
+      ASSERT_TRUE(std::abs(r - 15.0) < 1e-3 || std::abs(r - 30.0) < 1e-3) << r;
+      if (r < 20) {
+        ++map15;
+        EXPECT_EQ(f.labels[i], 50);
+      } else {
+        ++map30;
+        EXPECT_EQ(f.labels[i], 70);
+        const Eigen::Vector3d d = f.points[i].cast<double>() / r;
+        const double az = std::atan2(d.y(), d.x());
+        EXPECT_GE(az, -kPi + (kCol0 + 20) * 0.2 * kPi / 180.0);  // column >= 20
+      }
+    } else {
+      ASSERT_EQ(f.source[i], static_cast<uint8_t>(PointSource::object));
+      ++object;
+      EXPECT_EQ(f.labels[i], 252);
+      EXPECT_NEAR(r, 20.0, 1e-4);  // object frame + 2 m along x = back on its 20 m shell
+    }
+  }
+  EXPECT_EQ(map15, 200u);
+  EXPECT_EQ(map30, 400u);
+  EXPECT_EQ(object, 200u);
+}
+
+TEST(DenseFrame, WithoutCullingEverythingInRangeIsKept) {
+  const Scene s = scene();
+  const StaticMapTiles map(s.map_sensor, s.map_labels);
+  DenseFrameConfig config;
+  config.culling.rule = unilips::densify::CullingRule::none;
+  const DenseFrame f =
+      densifyFrame(map, Eigen::Isometry3d::Identity(), s.raw, {}, {}, {s.object}, config);
+  // Every map point but the one at 300 m, every object point.
+  EXPECT_EQ(f.points.size(),
+            s.raw.size() + (s.map_sensor.size() - 1) + s.object.points_object.size());
+  EXPECT_EQ(f.labels[0], 0);  // raw labels and intensities default to 0
+  EXPECT_EQ(f.intensity[0], 0.f);
+}
+
+TEST(DenseFrame, RejectsMismatchedRawAttributes) {
+  const StaticMapTiles map({}, {});
+  const std::vector<Eigen::Vector3f> raw = {{5.f, 0.f, 0.f}};
+  EXPECT_THROW(densifyFrame(map, Eigen::Isometry3d::Identity(), raw, {1.f, 2.f}, {}, {}, {}),
+               std::invalid_argument);
+  EXPECT_THROW(densifyFrame(map, Eigen::Isometry3d::Identity(), raw, {}, {1, 2}, {}, {}),
+               std::invalid_argument);
+}
+
+}  // namespace

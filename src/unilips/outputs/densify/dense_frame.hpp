@@ -1,0 +1,82 @@
+#pragma once
+// Dense LiDAR frames from the refined static map (paper §3.4, "High-quality Accumulated Depth"):
+// the part of M_refined around the frame's pose, moved into the sensor frame, plus the moving
+// objects re-introduced at their pose at this time, occlusion-culled against everything nearer
+// by the Adaptive Spherical Occlusion Culling, plus the raw scan itself.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "unilips/outputs/densify/occlusion_culling.hpp"
+
+namespace unilips::densify {
+
+// Map points cropped around one pose, in the sensor frame.
+struct MapCrop {
+  std::vector<Eigen::Vector3f> points_sensor;
+  std::vector<uint16_t> labels;   // SemanticKITTI ids, one per point
+  std::vector<uint32_t> indices;  // index of each point in the map as it was given
+};
+
+// The static map cut into square tiles on the world x-y plane, so that the points within a
+// range of a pose are found by visiting the few tiles that meet the disc rather than every point.
+class StaticMapTiles {
+ public:
+  // labels: one per point, or empty (then every label is 0). tile_m: tile side, m. Throws
+  // std::invalid_argument on a size mismatch, tile_m <= 0 or more than 2^32 - 1 points.
+  explicit StaticMapTiles(std::vector<Eigen::Vector3f> points_world,
+                          std::vector<uint16_t> labels = {}, double tile_m = 25.0);
+
+  // The map points p with |p - t| <= max_range_m (3D Euclidean, t = the sensor position in the
+  // world), in the sensor frame, ordered by tile then by original index. The selection is
+  // exactly that of a brute-force crop computing (p.cast<double>() - t).squaredNorm() <= R^2.
+  MapCrop gather(const Eigen::Isometry3d& T_world_lidar, double max_range_m) const;
+
+  std::size_t size() const { return points_.size(); }
+  std::size_t tileCount() const { return tile_keys_.size(); }
+
+ private:
+  double tile_m_;
+  std::vector<Eigen::Vector3f> points_;  // sorted by tile
+  std::vector<uint16_t> labels_;         // sorted like points_
+  std::vector<uint32_t> original_;       // original index of each sorted point
+  std::vector<int64_t> tile_keys_;       // sorted keys of the non-empty tiles
+  std::vector<uint32_t> tile_begin_;     // tile k holds points [tile_begin_[k], tile_begin_[k+1])
+};
+
+// A tracked moving object at this frame's time: its accumulated points in its box frame and the
+// box pose in the sensor frame at this time.
+struct PlacedObject {
+  std::vector<Eigen::Vector3f> points_object;
+  Eigen::Isometry3d T_sensor_object = Eigen::Isometry3d::Identity();
+  uint16_t label = 0;  // SemanticKITTI id given to every point of the object
+};
+
+struct DenseFrameConfig {
+  double max_range_m = 250;  // map and object points farther from the sensor are dropped, m
+  CullingConfig culling;
+};
+
+enum class PointSource : uint8_t { raw = 0, map = 1, object = 2 };
+
+struct DenseFrame {
+  std::vector<Eigen::Vector3f> points;  // sensor frame, m
+  std::vector<float> intensity;         // raw returns: as measured; map and object points: 0
+  std::vector<uint16_t> labels;         // SemanticKITTI ids
+  std::vector<uint8_t> source;          // PointSource: 0 raw scan, 1 map, 2 moving object
+};
+
+// The dense frame at pose T_world_lidar: every raw point (real returns, moving ones included,
+// always kept, at any range, and occluding), then the map points within max_range_m and the
+// object points within max_range_m that survive occlusion culling against all points nearer in
+// their bin (raw, map and object points alike). Map and object points carry intensity 0: the map
+// keeps no intensity and an accumulated return's intensity does not transfer to another
+// viewpoint. raw_intensity and raw_labels: one per raw point, or empty (then 0). Throws
+// std::invalid_argument on a size mismatch or a culling configuration visibleMask rejects.
+DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_lidar,
+                        const std::vector<Eigen::Vector3f>& raw_points,
+                        const std::vector<float>& raw_intensity,
+                        const std::vector<uint16_t>& raw_labels,
+                        const std::vector<PlacedObject>& objects, const DenseFrameConfig& config);
+
+}  // namespace unilips::densify

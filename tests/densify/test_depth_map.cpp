@@ -1,1 +1,91 @@
-// placeholder
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "unilips/outputs/densify/depth_map.hpp"
+
+namespace {
+
+using unilips::core::Camera;
+using unilips::densify::projectDepth;
+
+// 64 x 48 pinhole, f = 50 px, principal point (32, 24); LiDAR x forward, y left, z up maps to
+// camera x right, y down, z forward, the camera
+// 0.27 m behind the LiDAR.
+Camera camera(double p23 = 0.0) {
+  Camera c;
+  c.name = "test";
+  c.width = 64;
+  c.height = 48;
+  c.P << 50, 0, 32, 0, 0, 50, 24, 0, 0, 0, 1, p23;
+  Eigen::Matrix3d R;
+  R << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  c.T_cam_lidar = Eigen::Isometry3d::Identity();
+  c.T_cam_lidar.linear() = R;
+  c.T_cam_lidar.translation() = Eigen::Vector3d(0.0, -0.08, 0.27);  // camera z = LiDAR x + 0.27
+  return c;
+}
+
+// LiDAR point whose camera-frame position is (X, Y, Z).
+Eigen::Vector3f fromCamera(const Camera& c, double X, double Y, double Z) {
+  return (c.T_cam_lidar.inverse() * Eigen::Vector3d(X, Y, Z)).cast<float>();
+}
+
+TEST(DepthMap, FrontoParallelPlaneFillsEveryPixelWithItsDepth) {
+  const Camera c = camera();
+  // LiDAR plane x = 12 m, i.e. camera z = 12.27 m; pixels are 0.245 m there, samples 5 cm.
+  std::vector<Eigen::Vector3f> plane;
+  for (int i = -200; i <= 200; ++i)
+    for (int j = -150; j <= 150; ++j) plane.emplace_back(12.f, 0.05f * i, 0.05f * j);
+  const cv::Mat d = projectDepth(plane, c);
+  ASSERT_EQ(d.type(), CV_32FC1);
+  ASSERT_EQ(d.rows, 48);
+  ASSERT_EQ(d.cols, 64);
+  for (int v = 0; v < d.rows; ++v)
+    for (int u = 0; u < d.cols; ++u) EXPECT_NEAR(d.at<float>(v, u), 12.27f, 1e-5) << u << "," << v;
+}
+
+TEST(DepthMap, DepthIsTheThirdProjectedCoordinateIncludingP23) {
+  // KITTI convention: depth = (P * p_cam).z, so a P(2,3) offset shifts it.
+  const Camera c = camera(0.005);
+  const cv::Mat d = projectDepth({fromCamera(c, 0.0, 0.0, 10.0)}, c);
+  // The offset also shifts u and v: 32 * 10 / 10.005 = 31.98 -> column 31, row 23.
+  EXPECT_NEAR(d.at<float>(23, 31), 10.005f, 1e-5);
+  EXPECT_EQ(cv::countNonZero(d), 1);
+}
+
+TEST(DepthMap, PointLandsInTheFloorOfItsPixelCoordinates) {
+  const Camera c = camera();
+  // u = 50 * X / Z + 32 = 10.9, v = 50 * Y / Z + 24 = 3.2 at Z = 10 m.
+  const cv::Mat d = projectDepth({fromCamera(c, (10.9 - 32) / 5.0, (3.2 - 24) / 5.0, 10.0)}, c);
+  EXPECT_NEAR(d.at<float>(3, 10), 10.f, 1e-5);
+  EXPECT_EQ(cv::countNonZero(d), 1);
+}
+
+TEST(DepthMap, NearestPointWinsInEitherOrder) {
+  const Camera c = camera();
+  const Eigen::Vector3f near = fromCamera(c, 0.5, 0.5, 10.0);  // u = v = 2.5 px off centre
+  const Eigen::Vector3f far = fromCamera(c, 1.0, 1.0, 20.0);   // same pixel, twice as far
+  for (const auto& pts : {std::vector<Eigen::Vector3f>{near, far}, {far, near}}) {
+    const cv::Mat d = projectDepth(pts, c);
+    EXPECT_NEAR(d.at<float>(26, 34), 10.f, 1e-5);
+    EXPECT_EQ(cv::countNonZero(d), 1);
+  }
+}
+
+TEST(DepthMap, PointsBehindTheCameraOrOutsideTheImageAreIgnored) {
+  const Camera c = camera();
+  const std::vector<Eigen::Vector3f> pts = {
+      fromCamera(c, 0.0, 0.0, -5.0),   // behind: would land on the principal point
+      fromCamera(c, 0.0, 0.0, 0.05),   // in front but nearer than min_depth_m (0.1 m)
+      fromCamera(c, 10.0, 0.0, 10.0),  // u = 82 > 64
+      fromCamera(c, 0.0, -6.0, 10.0),  // v = -6 < 0
+      fromCamera(c, 6.4, 0.0, 10.0)};  // u = 64: just past the last column
+  EXPECT_EQ(cv::countNonZero(projectDepth(pts, c)), 0);
+  Camera unsized = c;
+  unsized.width = 0;
+  EXPECT_THROW(projectDepth(pts, unsized), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,23 @@
+#pragma once
+// Sparse depth images from (dense) LiDAR frames (paper §3.4: the dense frames are the depth
+// supervision for image networks), in the KITTI depth convention: a pixel holds the depth of the
+// nearest point projecting into it, depth = the point's z along the optical axis of the camera
+// (the third homogeneous coordinate of P * p_cam, i.e. z in the rectified camera frame shifted by
+// P(2,3), which is 0 for KITTI's rectified projections), 0 = no point.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "unilips/core/camera.hpp"
+
+namespace unilips::densify {
+
+// CV_32FC1 image of camera.height x camera.width, metres, 0 = no data. A point lands in pixel
+// (floor(u), floor(v)) (pixel centres at half-integer u, v, as core::Camera::project bounds
+// them); several points in one pixel: the nearest wins (z-buffer). Points with depth <=
+// min_depth_m (behind the camera), outside the image, or not finite are ignored. Throws
+// std::invalid_argument when the camera has no size.
+cv::Mat projectDepth(const std::vector<Eigen::Vector3f>& points_sensor, const core::Camera& camera,
+                     double min_depth_m = 0.1);
+
+}  // namespace unilips::densify

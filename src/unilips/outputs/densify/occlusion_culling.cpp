@@ -85,6 +85,13 @@ void atomicMin(std::atomic<uint32_t>& slot, uint32_t value) {
   }
 }
 
+void atomicMax(std::atomic<uint32_t>& slot, uint32_t value) {
+  uint32_t current = slot.load(std::memory_order_relaxed);
+  while (value > current &&
+         !slot.compare_exchange_weak(current, value, std::memory_order_relaxed)) {
+  }
+}
+
 }  // namespace
 
 double cullingTolerance(const CullingConfig& c, double range_m) {
@@ -109,39 +116,61 @@ std::vector<uint8_t> visibleMask(const std::vector<Eigen::Vector3f>& points,
   const BinGrid grid(config);
   const auto min_range = static_cast<float>(config.min_range_m);
 
-  // Pass 1: bin and range of every point.
-  std::vector<uint32_t> bin(n);
-  std::vector<float> range(n);
+  // Pass 1: bin and range of every point, and the span of bins in use (whole rows), so that the
+  // r_min grid covers only the elevations present and stays small enough for the cache.
+  // Per-point scratch kept by the calling thread across calls: a fresh 12 MB per frame costs
+  // more in page faults and zeroing than the culling. (The tasks below see it through these
+  // pointers: a thread_local named inside them would be the worker's own.)
+  thread_local std::vector<uint32_t> bin_scratch;
+  thread_local std::vector<float> range_scratch;
+  if (bin_scratch.size() < n) {
+    bin_scratch.resize(n);
+    range_scratch.resize(n);
+  }
+  uint32_t* const bin = bin_scratch.data();
+  float* const range = range_scratch.data();
+  std::atomic<uint32_t> lowest{kNoBin}, highest{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
+    uint32_t lo = kNoBin, hi = 0;
     for (std::size_t i = block.begin(); i != block.end(); ++i) {
       const Eigen::Vector3f& p = points[i];
       const float r = p.norm();
       range[i] = r;
-      bin[i] = (std::isfinite(r) && r >= min_range) ? grid.binOf(p) : kNoBin;
+      const uint32_t b = (std::isfinite(r) && r >= min_range) ? grid.binOf(p) : kNoBin;
+      bin[i] = b;
+      if (b != kNoBin) {
+        lo = std::min(lo, b);
+        hi = std::max(hi, b);
+      }
     }
+    atomicMin(lowest, lo);
+    atomicMax(highest, hi);
   });
+  std::vector<uint8_t> mask(n, 0);
+  if (lowest.load() == kNoBin) return mask;
+  const auto cols = static_cast<uint32_t>(grid.cols);
+  const uint32_t first = lowest.load() / cols * cols;
+  const std::size_t used = (highest.load() / cols + 1) * cols - first;
 
   // Pass 2: r_min per bin.
-  std::vector<std::atomic<uint32_t>> r_min(grid.size());
+  std::vector<std::atomic<uint32_t>> r_min(used);
   const uint32_t kEmpty = bitsOf(std::numeric_limits<float>::infinity());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, r_min.size(), 1 << 16),
-                    [&](const auto& block) {
-                      for (std::size_t b = block.begin(); b != block.end(); ++b)
-                        r_min[b].store(kEmpty, std::memory_order_relaxed);
-                    });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, used, 1 << 16), [&](const auto& block) {
+    for (std::size_t b = block.begin(); b != block.end(); ++b)
+      r_min[b].store(kEmpty, std::memory_order_relaxed);
+  });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
     for (std::size_t i = block.begin(); i != block.end(); ++i)
-      if (bin[i] != kNoBin) atomicMin(r_min[bin[i]], bitsOf(range[i]));
+      if (bin[i] != kNoBin) atomicMin(r_min[bin[i] - first], bitsOf(range[i]));
   });
 
   // Pass 3: the rule, r <= r_min + T(r) for the adaptive one (§3.4).
-  std::vector<uint8_t> mask(n, 0);
   const auto alpha = static_cast<float>(config.rule == CullingRule::adaptive ? config.alpha : 0.0);
   const auto base = static_cast<float>(cullingTolerance(config, 0.0));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
     for (std::size_t i = block.begin(); i != block.end(); ++i) {
       if (bin[i] == kNoBin) continue;
-      const float nearest = floatOf(r_min[bin[i]].load(std::memory_order_relaxed));
+      const float nearest = floatOf(r_min[bin[i] - first].load(std::memory_order_relaxed));
       mask[i] = range[i] <= nearest + base + alpha * range[i] ? 1 : 0;
     }
   });

@@ -144,6 +144,7 @@ void recordState(LiveTrack& t, int frame, double time_s, const core::Box3* det) 
   s.frame = frame;
   s.time_s = time_s;
   s.measured = det != nullptr;
+  if (det) s.detection = *det;
   s.box.centre = t.x.head<3>();
   s.box.yaw = wrapAngle(t.x(kYaw));
   s.box.size_lwh = t.size;

@@ -14,6 +14,7 @@
 // would follow merged clusters).
 // Class: the most frequent label among the track's detections (ties: the first seen).
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "unilips/core/box.hpp"
@@ -52,6 +53,7 @@ struct TrackState {
   double time_s = 0;      // frame_times_s[frame]
   core::Box3 box;         // world frame; velocity_xy, label and track_id filled
   bool measured = false;  // a detection was matched in this frame (else: the prediction)
+  std::optional<core::Box3> detection;  // the matched detection as given (measured states)
 };
 
 struct Track {

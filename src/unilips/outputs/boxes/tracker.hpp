@@ -30,8 +30,8 @@ struct TrackerConfig {
   double gate_per_speed_s = 0.1;    // s (m of gate per m/s of speed)
   double max_birth_speed_mps = 30;  // m/s
   int min_hits = 3;                 // consecutive matched frames until a track is confirmed
-  int max_misses = 5;               // a confirmed track ends after this many frames unmatched
-  // (a tentative track ends at its first unmatched frame)
+  int max_misses = 5;  // a confirmed track survives this many consecutive unmatched frames
+  // (one more ends it; a tentative track ends at its first unmatched frame)
   // Kalman filter: measurement noise (1 sigma).
   double position_noise_m = 0.3;  // m, detected centre x and y
   double height_noise_m = 0.2;    // m, detected centre z

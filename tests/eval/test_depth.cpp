@@ -1,1 +1,157 @@
-// placeholder
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "unilips/eval/depth.hpp"
+#include "unilips/io/image_png.hpp"
+
+namespace {
+
+using unilips::eval::DensityAccumulator;
+using unilips::eval::densityRatio;
+using unilips::eval::DepthAveraging;
+using unilips::eval::DepthBinMetrics;
+using unilips::eval::DepthEvaluator;
+
+cv::Mat image(int rows, int cols, std::vector<float> values) {
+  cv::Mat m(rows, cols, CV_32F);
+  for (int i = 0; i < rows * cols; ++i) m.at<float>(i / cols, i % cols) = values[i];
+  return m;
+}
+
+TEST(DepthMetrics, HandComputedErrorsOnPredictedPixels) {
+  // Compared: (gt 10, pred 12) and (40, 36). gt 20 has no prediction; pred 5 has no gt.
+  DepthEvaluator ev;
+  ev.add(image(2, 2, {10, 20, 40, 0}), image(2, 2, {12, 0, 36, 5}));
+  const std::vector<DepthBinMetrics> r = ev.result();
+  ASSERT_EQ(r.size(), 3u);
+  const DepthBinMetrics& b = r[0];
+  EXPECT_EQ(b.lo_m, 0.0);
+  EXPECT_EQ(b.hi_m, 80.0);
+  EXPECT_NEAR(b.mae_m, (2.0 + 4.0) / 2, 1e-9);
+  EXPECT_NEAR(b.rmse_m, std::sqrt((4.0 + 16.0) / 2), 1e-9);
+  const double i1 = 1000.0 * (1 / 10.0 - 1 / 12.0), i2 = 1000.0 * (1 / 36.0 - 1 / 40.0);  // 1/km
+  EXPECT_NEAR(b.imae, (i1 + i2) / 2, 1e-6);
+  EXPECT_NEAR(b.irmse, std::sqrt((i1 * i1 + i2 * i2) / 2), 1e-6);
+  EXPECT_EQ(b.pixels, 2u);
+  EXPECT_EQ(b.gt_pixels, 3u);
+  EXPECT_NEAR(b.coverage, 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(b.images, 1);
+  // Empty bins say so: no pixels, no images, NaN errors and coverage.
+  for (int k : {1, 2}) {
+    EXPECT_EQ(r[k].pixels, 0u);
+    EXPECT_EQ(r[k].gt_pixels, 0u);
+    EXPECT_EQ(r[k].images, 0);
+    EXPECT_TRUE(std::isnan(r[k].mae_m) && std::isnan(r[k].irmse) && std::isnan(r[k].coverage));
+  }
+}
+
+TEST(DepthMetrics, BinsAreHalfOpenOnGroundTruthDepth) {
+  // Predictions 1 m off everywhere; gt 250 is at the last edge and not counted.
+  const std::vector<float> gt = {0.5f, 79.99f, 80.f, 149.99f, 150.f, 249.9f, 250.f, 0.f};
+  std::vector<float> pred;
+  for (float g : gt) pred.push_back(g + 1.f);
+  DepthEvaluator ev;
+  ev.add(image(2, 4, gt), image(2, 4, pred));
+  const std::vector<DepthBinMetrics> r = ev.result();
+  EXPECT_EQ(r[0].pixels, 2u);
+  EXPECT_EQ(r[1].pixels, 2u);
+  EXPECT_EQ(r[2].pixels, 2u);
+  for (const DepthBinMetrics& b : r) EXPECT_NEAR(b.mae_m, 1.0, 1e-4);
+  // Configurable edges: one bin [0, 300) holds all seven valid pixels.
+  DepthEvaluator wide({{0.0, 300.0}});
+  wide.add(image(2, 4, gt), image(2, 4, pred));
+  EXPECT_EQ(wide.result().at(0).pixels, 7u);
+}
+
+TEST(DepthMetrics, MeanOverImagesDiffersFromPooledPixels) {
+  // Image A: 1 pixel 10 m off. Image B: 9 exact pixels. Per image: MAE (10 + 0) / 2 = 5 m,
+  // RMSE (10 + 0) / 2 = 5 m; pooled over the 10 pixels: MAE 1 m, RMSE sqrt(100 / 10) m.
+  DepthEvaluator ev;
+  ev.add(image(1, 1, {20}), image(1, 1, {30}));
+  ev.add(image(3, 3, std::vector<float>(9, 20.f)), image(3, 3, std::vector<float>(9, 20.f)));
+  const DepthBinMetrics per_image = ev.result(DepthAveraging::per_image)[0];
+  const DepthBinMetrics pooled = ev.result(DepthAveraging::pooled)[0];
+  EXPECT_NEAR(per_image.mae_m, 5.0, 1e-9);
+  EXPECT_NEAR(per_image.rmse_m, 5.0, 1e-9);
+  EXPECT_NEAR(pooled.mae_m, 1.0, 1e-9);
+  EXPECT_NEAR(pooled.rmse_m, std::sqrt(10.0), 1e-9);
+  EXPECT_EQ(per_image.images, 2);
+  EXPECT_EQ(pooled.pixels, 10u);
+  EXPECT_EQ(ev.result()[0].mae_m, per_image.mae_m);  // per image is the default
+  // An image without pixels in a bin does not count towards that bin's mean.
+  ev.add(image(1, 1, {100}), image(1, 1, {0}));
+  EXPECT_NEAR(ev.result()[0].mae_m, 5.0, 1e-9);
+  EXPECT_EQ(ev.result()[1].images, 0);
+  EXPECT_EQ(ev.result()[1].gt_pixels, 1u);
+  EXPECT_EQ(ev.result()[1].coverage, 0.0);
+  EXPECT_EQ(ev.imagesAdded(), 3);
+}
+
+TEST(DepthMetrics, KittiPngQuantisationStaysBelowHalfAStep) {
+  // Ground truth through the KITTI 16-bit PNG (depth x 256) against the exact depths.
+  cv::Mat exact(4, 8, CV_32F);
+  for (int i = 0; i < 32; ++i) exact.at<float>(i / 8, i % 8) = 3.0f + 7.3f * static_cast<float>(i);
+  const auto path = std::filesystem::temp_directory_path() / "unilips_test_depth_metrics.png";
+  unilips::io::writeDepthPng(path, exact);
+  const cv::Mat gt = unilips::io::readDepthPng(path);
+  std::filesystem::remove(path);
+  DepthEvaluator ev;
+  ev.add(gt, exact);
+  std::size_t pixels = 0;
+  for (const DepthBinMetrics& b : ev.result()) {
+    pixels += b.pixels;
+    if (b.images > 0) {
+      EXPECT_LE(b.mae_m, 0.5 / 256 + 1e-6);
+    }
+  }
+  EXPECT_EQ(pixels, 32u);
+}
+
+TEST(DepthMetrics, RejectsBadInput) {
+  DepthEvaluator ev;
+  EXPECT_THROW(ev.add(cv::Mat::zeros(2, 2, CV_32F), cv::Mat::zeros(2, 3, CV_32F)),
+               std::invalid_argument);
+  EXPECT_THROW(ev.add(cv::Mat::zeros(2, 2, CV_16U), cv::Mat::zeros(2, 2, CV_16U)),
+               std::invalid_argument);
+  EXPECT_THROW(DepthEvaluator({{0.0, 80.0, 80.0}}), std::invalid_argument);
+  EXPECT_THROW(DepthEvaluator({{80.0}}), std::invalid_argument);
+}
+
+// Point at range r along a direction off every axis.
+Eigen::Vector3f at(double r) {
+  return (Eigen::Vector3d(3, 4, 12) * (r / 13.0)).cast<float>();
+}
+
+TEST(DepthMetrics, DensityRatioPerRangeBin) {
+  const std::vector<double> edges = {0, 80, 150, 250, 400};
+  // 80 m exactly (a float on an axis; at() would round it either way).
+  const std::vector<Eigen::Vector3f> raw = {at(5), at(50), {0.f, 80.f, 0.f}, at(200)};
+  const std::vector<Eigen::Vector3f> dense = {at(5),    at(5),   at(5),   at(50),
+                                              at(79.9), at(100), at(300), at(500)};
+  const std::vector<double> r = densityRatio(dense, raw, edges);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_DOUBLE_EQ(r[0], 5.0 / 2.0);  // raw 5, 50; dense 5, 5, 5, 50, 79.9
+  EXPECT_DOUBLE_EQ(r[1], 1.0);        // raw 80 (an edge opens the next bin); dense 100
+  EXPECT_DOUBLE_EQ(r[2], 0.0);        // raw 200; no dense point
+  EXPECT_TRUE(std::isnan(r[3]));      // dense 300 but no raw point; 500 is beyond the edges
+}
+
+TEST(DepthMetrics, DensityAccumulatorPoolsCountsOverFrames) {
+  // Frame 1: raw 1, dense 4 (ratio 4); frame 2: raw 3, dense 4 (1.33). Pooled: 8 / 4 = 2.
+  DensityAccumulator acc({0, 80});
+  acc.addPoints({at(1), at(2), at(3), at(4)}, {at(1)});
+  acc.addPoints({at(1), at(2), at(3), at(4)}, {at(1), at(2), at(3)});
+  EXPECT_DOUBLE_EQ(acc.ratio().at(0), 2.0);
+  EXPECT_EQ(acc.denseCounts().at(0), 8u);
+  EXPECT_EQ(acc.rawCounts().at(0), 4u);
+  // Depth images: valid pixels by depth; 0 and 90 m (beyond the edges) are not counted.
+  acc.addDepthImages(image(1, 4, {10, 20, 30, 90}), image(1, 4, {10, 0, 0, 0}));
+  EXPECT_EQ(acc.denseCounts().at(0), 11u);
+  EXPECT_EQ(acc.rawCounts().at(0), 5u);
+}
+
+}  // namespace

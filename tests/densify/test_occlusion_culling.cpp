@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "unilips/outputs/densify/occlusion_culling.hpp"
@@ -168,6 +169,29 @@ TEST(OcclusionCulling, PointsStraightBehindTheSensorShareOneBin) {
   // Azimuth +180 deg (y = +0) and -180 deg (y = -0) are one direction and land in one bin.
   const std::vector<Eigen::Vector3f> pts = {{-10.f, 0.f, 0.f}, {-20.f, -0.f, 0.f}};
   EXPECT_EQ(visibleMask(pts, withRule(CullingRule::adaptive)), (std::vector<uint8_t>{1, 0}));
+}
+
+TEST(OcclusionCulling, ConcurrentCallsGiveTheSequentialResult) {
+  // Each call keeps per-thread scratch between frames: callers on several threads, with frames
+  // of different sizes, must still get exactly the single-call masks.
+  const WallScene wall = wallBehindBox();
+  const std::vector<Eigen::Vector3f> ground = groundPlane();
+  const CullingConfig c = withRule(CullingRule::adaptive);
+  const std::vector<uint8_t> wall_mask = visibleMask(wall.points, c);
+  const std::vector<uint8_t> ground_mask = visibleMask(ground, c);
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 3; ++k) {
+        const bool use_wall = (t + k) % 2 == 0;
+        const auto mask = visibleMask(use_wall ? wall.points : ground, c);
+        mismatches[t] += mask != (use_wall ? wall_mask : ground_mask);
+      }
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  EXPECT_EQ(mismatches, std::vector<int>(4, 0));
 }
 
 TEST(OcclusionCulling, RejectsBadBinsAndThresholds) {

@@ -92,6 +92,30 @@ void atomicMax(std::atomic<uint32_t>& slot, uint32_t value) {
   }
 }
 
+struct Scratch {
+  std::vector<uint32_t> bin;  // bin of each point, kNoBin when it takes no part
+  std::vector<float> range;   // range of each point, m
+  bool busy = false;
+};
+
+// Marks a scratch busy, sized for n points, for the lifetime of one call.
+class ScratchLease {
+ public:
+  ScratchLease(Scratch& s, std::size_t n) : s_(s) {
+    s_.busy = true;
+    if (s_.bin.size() < n) {
+      s_.bin.resize(n);
+      s_.range.resize(n);
+    }
+  }
+  ~ScratchLease() { s_.busy = false; }
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+
+ private:
+  Scratch& s_;
+};
+
 }  // namespace
 
 double cullingTolerance(const CullingConfig& c, double range_m) {
@@ -119,16 +143,16 @@ std::vector<uint8_t> visibleMask(const std::vector<Eigen::Vector3f>& points,
   // Pass 1: bin and range of every point, and the span of bins in use (whole rows), so that the
   // r_min grid covers only the elevations present and stays small enough for the cache.
   // Per-point scratch kept by the calling thread across calls: a fresh 12 MB per frame costs
-  // more in page faults and zeroing than the culling. (The tasks below see it through these
-  // pointers: a thread_local named inside them would be the worker's own.)
-  thread_local std::vector<uint32_t> bin_scratch;
-  thread_local std::vector<float> range_scratch;
-  if (bin_scratch.size() < n) {
-    bin_scratch.resize(n);
-    range_scratch.resize(n);
-  }
-  uint32_t* const bin = bin_scratch.data();
-  float* const range = range_scratch.data();
+  // more in page faults and zeroing than the culling. A thread waiting inside the loops below
+  // may run another caller's task (nested TBB), so a busy scratch is never shared.
+  thread_local Scratch kept_scratch;
+  Scratch fresh_scratch;
+  Scratch& scratch = kept_scratch.busy ? fresh_scratch : kept_scratch;
+  const ScratchLease lease(scratch, n);
+  // The tasks see the scratch through these pointers (a thread_local named inside a task would
+  // be that worker's own).
+  uint32_t* const bin = scratch.bin.data();
+  float* const range = scratch.range.data();
   std::atomic<uint32_t> lowest{kNoBin}, highest{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
     uint32_t lo = kNoBin, hi = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "unilips/core/se3.hpp"
+#include "unilips/io/boxes_file.hpp"
 #include "unilips/io/error.hpp"
 #include "unilips/io/image_png.hpp"
 #include "unilips/io/kitti_bin.hpp"
@@ -179,6 +180,24 @@ std::optional<std::vector<uint32_t>> KittiRawSequence::labels(std::size_t i) con
   std::error_code ec;
   if (!fs::exists(file, ec)) return std::nullopt;
   return readLabels(file, kittiBinPointCount(scans_[i]));
+}
+
+std::optional<std::vector<core::Box3>> KittiRawSequence::boxes(std::size_t i) const {
+  checkIndex(i, numFrames(), "frame");
+  const fs::path file = root_ / "gt" / "boxes" / (frameName(i) + ".txt");
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  return readFrameBoxes(file);
+}
+
+std::optional<cv::Mat> KittiRawSequence::depth(std::size_t camera, std::size_t i) const {
+  checkIndex(camera, cameras().size(), "camera");
+  checkIndex(i, numFrames(), "frame");
+  const fs::path file =
+      root_ / "gt" / ("depth_" + cameras()[camera].name) / (frameName(i) + ".png");
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  return readDepthPng(file);
 }
 
 }  // namespace unilips::io

@@ -39,6 +39,8 @@ class KittiRawSequence : public Sequence {
   Eigen::Isometry3d T_lidar_imu() const override { return T_velo_imu_; }
   std::optional<std::vector<Eigen::Isometry3d>> referencePoses() const override;
   std::optional<std::vector<uint32_t>> labels(std::size_t i) const override;
+  std::optional<std::vector<core::Box3>> boxes(std::size_t i) const override;
+  std::optional<cv::Mat> depth(std::size_t camera, std::size_t i) const override;
 
   // Extras of this format.
   const std::filesystem::path& scanPath(std::size_t i) const;

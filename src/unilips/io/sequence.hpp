@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "unilips/core/box.hpp"
 #include "unilips/core/camera.hpp"
 #include "unilips/core/imu.hpp"
 #include "unilips/core/point_cloud.hpp"
@@ -47,6 +48,11 @@ class Sequence {
   virtual std::optional<std::vector<Eigen::Isometry3d>> referencePoses() const = 0;
   // Per-point labels for frame i if the log has them (SemanticKITTI labels/, or gt/labels/).
   virtual std::optional<std::vector<uint32_t>> labels(std::size_t i) const = 0;
+  // Ground-truth boxes of frame i in its LiDAR frame (the simulator's gt/boxes/), if present.
+  virtual std::optional<std::vector<core::Box3>> boxes(std::size_t) const { return std::nullopt; }
+  // Ground-truth depth image of a camera at frame i (CV_32F metres, 0 = none; the simulator's
+  // gt/depth_<camera>/), if present.
+  virtual std::optional<cv::Mat> depth(std::size_t, std::size_t) const { return std::nullopt; }
 };
 
 // Detects the layout: velodyne_points/ -> KITTI raw drive, velodyne/ -> KITTI odometry

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "unilips/core/labels.hpp"
 #include "unilips/eval/mos.hpp"
 #include "unilips/eval/odometry.hpp"
 #include "unilips/eval/semantic.hpp"
@@ -69,6 +70,28 @@ void addImageMetrics(const ImageStageResult& r, Metrics& m) {
   for (int c = 1; c < eval::kNumTrainClasses; ++c)
     if (with.defined[c])
       m["semantics.iou_lifted." + std::string(eval::trainClassName(c))] = with.iou_pct[c];
+}
+
+void addBoxesMetrics(const BoxesStageResult& r, Metrics& m) {
+  if (!r.ran) return;
+  m["runtime.boxes_s"] = r.detect_s + r.track_s + r.smooth_s;
+  m["boxes.tracks"] = static_cast<double>(r.tracks.size());
+  if (!r.has_scores) return;
+  const auto put = [&m](const std::string& suffix, const eval::DetectionMetrics& d,
+                        const eval::DetectionMetrics& d6) {
+    m["boxes.map" + suffix] = d.map_pct;
+    m["boxes.nds" + suffix] = d.nds_pct;
+    m["boxes.ate_m" + suffix] = d.mate_m;
+    m["boxes.ase" + suffix] = d.mase;
+    m["boxes.aoe_rad" + suffix] = d.maoe_rad;
+    m["boxes.ave_mps" + suffix] = d.mave_mps;
+    m["boxes.map_6m" + suffix] = d6.map_pct;
+    m["boxes.nds_6m" + suffix] = d6.nds_pct;
+  };
+  put("", r.metrics, r.metrics_6m);
+  put("_unsmoothed", r.metrics_unsmoothed, r.metrics_unsmoothed_6m);
+  for (const auto& c : r.metrics.per_class)
+    m["boxes.ap." + std::string(core::labelName(c.label))] = c.ap_pct;
 }
 
 void addFusionMetrics(const FusionStageResult& r, Metrics& m) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "unilips/io/sequence.hpp"
+#include "unilips/pipeline/boxes_stage.hpp"
 #include "unilips/pipeline/fusion_stage.hpp"
 #include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
@@ -31,6 +32,12 @@ void addImageMetrics(const ImageStageResult& result, Metrics& metrics);
 // *_all (every point), semantics.cat_miou_final / classes11_miou_final, mos.iou, map.* of
 // M_refined (the M before the IWU moves to map_init.*), runtime.fusion_s.
 void addFusionMetrics(const FusionStageResult& result, Metrics& metrics);
+
+// boxes.map / nds / ate_m / ase / aoe_rad / ave_mps (nuScenes, moving ground-truth boxes),
+// boxes.map_6m / nds_6m (the paper's single 6 m threshold within 250 m), the same with
+// _unsmoothed for the tracker's boxes (ablation without the spline), boxes.tracks,
+// runtime.boxes_s.
+void addBoxesMetrics(const BoxesStageResult& result, Metrics& metrics);
 
 std::string metricsJson(const Metrics& metrics);
 

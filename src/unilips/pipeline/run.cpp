@@ -7,6 +7,7 @@
 
 #include "unilips/core/labels.hpp"
 #include "unilips/io/atomic_file.hpp"
+#include "unilips/io/boxes_file.hpp"
 #include "unilips/io/label_file.hpp"
 #include "unilips/io/ply.hpp"
 #include "unilips/io/poses_file.hpp"
@@ -41,6 +42,26 @@ void writeFusionOutputs(const fs::path& tmp, const io::Sequence& seq, const mapp
   io::writePly(
       tmp / "map" / "refined.ply", xyz,
       xyz.empty() ? std::vector<io::PlyField>{} : std::vector<io::PlyField>{label, probability});
+}
+
+// boxes/<frame>.txt in each scan's LiDAR frame, boxes/boxes.json in the world frame.
+void writeBoxesOutputs(const fs::path& tmp, const io::Sequence& seq, const BoxesStageResult& b) {
+  std::vector<std::string> names(seq.numFrames());
+  for (std::size_t i = 0; i < seq.numFrames(); ++i) {
+    names[i] = seq.frameName(i);
+    io::writeFrameBoxes(tmp / "boxes" / (names[i] + ".txt"), b.boxes_lidar[i]);
+  }
+  io::writeNuscenesJson(tmp / "boxes" / "boxes.json", names, b.boxes_world,
+                        "unilips moving-object boxes (world frame of poses/refined.txt)");
+}
+
+std::string boxesLogLines(const BoxesStageResult& b) {
+  if (!b.ran) return "boxes skipped (boxes.enabled: false)\n";
+  return fmt::format(
+      "boxes {:.2f} s (detection {:.2f}, tracking {:.2f}, splines {:.2f}): {} cuboids, {} "
+      "tracks\n",
+      b.detect_s + b.track_s + b.smooth_s, b.detect_s, b.track_s, b.smooth_s, b.detections,
+      b.tracks.size());
 }
 
 std::string fusionLogLines(const FusionStageResult& f) {
@@ -119,10 +140,14 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
       runFusion(*seq, lidar.deskewed, mapped.refined.T_world_scan, mapped.map, lifted,
                 config.fusion, config.mapping, progress);
   writeFusionOutputs(tmp, *seq, mapped.map, fused);
+  const BoxesStageResult boxed = runBoxes(*seq, lidar.deskewed, mapped.refined.T_world_scan,
+                                          fused.labels, fused.moving, config.boxes, progress);
+  if (boxed.ran) writeBoxesOutputs(tmp, *seq, boxed);
   Metrics metrics = lidarBranchMetrics(*seq, lidar);
   addMappingMetrics(*seq, mapped, metrics);
   addImageMetrics(lifted, metrics);
   addFusionMetrics(fused, metrics);
+  addBoxesMetrics(boxed, metrics);
   RunSummary summary;
   summary.frames = seq->numFrames();
   summary.metrics_json = metricsJson(metrics);
@@ -135,7 +160,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                   input.string(), seq->format(), seq->numFrames(), lidar.odometry_s,
                   lidar.frames_with_imu, lidar.mos_s, mapped.mapping_s,
                   mapped.refined.keyframes.size(), mapped.refined.loops.size(), mapped.map_s,
-                  mapped.map.points.size(), imageLogLines(lifted) + fusionLogLines(fused)));
+                  mapped.map.points.size(),
+                  imageLogLines(lifted) + fusionLogLines(fused) + boxesLogLines(boxed)));
   io::writeTextAtomic(tmp / "run.yaml", runYaml(input, config));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);

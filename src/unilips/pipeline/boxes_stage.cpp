@@ -1,0 +1,131 @@
+#include "unilips/pipeline/boxes_stage.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "unilips/core/labels.hpp"
+#include "unilips/pipeline/timing.hpp"
+
+namespace unilips::pipeline {
+namespace {
+
+core::Box3 moveBox(const core::Box3& b, const Eigen::Isometry3d& T) {
+  core::Box3 out = b;
+  out.centre = T * b.centre;
+  const Eigen::Vector3d heading = T.linear() * Eigen::Vector3d(std::cos(b.yaw), std::sin(b.yaw), 0);
+  out.yaw = std::atan2(heading.y(), heading.x());
+  const Eigen::Vector3d v = T.linear() * Eigen::Vector3d(b.velocity_xy.x(), b.velocity_xy.y(), 0);
+  out.velocity_xy = v.head<2>();
+  return out;
+}
+
+// The moving points of every scan with their labels, for the per-frame detector.
+std::vector<boxes::MovingScan> movingScans(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                                           const std::vector<Eigen::Isometry3d>& poses,
+                                           const std::vector<std::vector<uint16_t>>& labels,
+                                           const std::vector<std::vector<uint8_t>>& moving) {
+  std::vector<boxes::MovingScan> out(scans.size());
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    out[i].T_world_lidar = poses[i];
+    for (std::size_t k = 0; k < scans[i].size() && k < moving[i].size(); ++k) {
+      if (!moving[i][k]) continue;
+      out[i].points_sensor.push_back(scans[i][k]);
+      out[i].labels.push_back(k < labels[i].size() ? labels[i][k] : core::label::kUnlabeled);
+    }
+  }
+  return out;
+}
+
+// Scores per-frame LiDAR-frame boxes against the moving ground-truth boxes.
+void score(const io::Sequence& seq, const std::vector<std::vector<core::Box3>>& pred,
+           const eval::DetectionEvalConfig& config, eval::DetectionMetrics& standard,
+           eval::DetectionMetrics& paper, bool& has_scores) {
+  std::vector<eval::DetectionFrame> frames;
+  for (std::size_t i = 0; i < pred.size(); ++i) {
+    const auto gt = seq.boxes(i);
+    if (!gt) continue;
+    eval::DetectionFrame f;
+    for (const core::Box3& b : *gt)
+      if (b.moving) f.gt.push_back(b);
+    f.pred = pred[i];
+    frames.push_back(std::move(f));
+  }
+  has_scores = !frames.empty();
+  if (!has_scores) return;
+  standard = eval::evaluateDetection(frames, config);
+  eval::DetectionEvalConfig paper_config = eval::paperSingleThresholdConfig();
+  paper_config.classes = config.classes;
+  paper = eval::evaluateDetection(frames, paper_config);
+}
+
+}  // namespace
+
+std::vector<core::Box3> toLidarFrame(const std::vector<core::Box3>& boxes_world,
+                                     const Eigen::Isometry3d& T_world_lidar) {
+  const Eigen::Isometry3d T = T_world_lidar.inverse();
+  std::vector<core::Box3> out;
+  out.reserve(boxes_world.size());
+  for (const core::Box3& b : boxes_world) out.push_back(moveBox(b, T));
+  return out;
+}
+
+std::vector<core::Box3> toWorldFrame(const std::vector<core::Box3>& boxes_lidar,
+                                     const Eigen::Isometry3d& T_world_lidar) {
+  std::vector<core::Box3> out;
+  out.reserve(boxes_lidar.size());
+  for (const core::Box3& b : boxes_lidar) out.push_back(moveBox(b, T_world_lidar));
+  return out;
+}
+
+BoxesStageResult runBoxes(const io::Sequence& seq,
+                          const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                          const std::vector<Eigen::Isometry3d>& poses,
+                          const std::vector<std::vector<uint16_t>>& labels,
+                          const std::vector<std::vector<uint8_t>>& moving,
+                          const BoxesStageConfig& config, const Progress& progress) {
+  BoxesStageResult r;
+  if (!config.enabled) return r;
+  r.ran = true;
+  const std::size_t n = scans.size();
+  // Per-frame cuboids: frames are independent (in parallel, in batches for the progress).
+  auto t0 = Clock::now();
+  const std::vector<boxes::MovingScan> movers = movingScans(scans, poses, labels, moving);
+  std::vector<std::vector<core::Box3>> detections(n);
+  constexpr std::size_t kBatch = 16;
+  for (std::size_t b = 0; b < n; b += kBatch) {
+    if (progress) progress("boxes", static_cast<int>(b), static_cast<int>(n));
+    tbb::parallel_for(b, std::min(n, b + kBatch), [&](std::size_t i) {
+      detections[i] = toWorldFrame(boxes::detectBoxes(movers, i, config.detect), poses[i]);
+    });
+  }
+  if (progress) progress("boxes", static_cast<int>(n), static_cast<int>(n));
+  for (const auto& d : detections) r.detections += d.size();
+  r.detect_s = secondsSince(t0);
+
+  t0 = Clock::now();
+  std::vector<double> times(n);
+  for (std::size_t i = 0; i < n; ++i) times[i] = seq.frameTime(i);
+  const std::vector<boxes::Track> tracked = boxes::trackBoxes(detections, times, config.tracker);
+  r.track_s = secondsSince(t0);
+
+  t0 = Clock::now();
+  r.tracks = config.smooth ? boxes::smoothTracks(tracked, config.smoothing) : tracked;
+  r.smooth_s = secondsSince(t0);
+  r.boxes_world = boxes::boxesPerFrame(r.tracks, n);
+  r.boxes_lidar.resize(n);
+  for (std::size_t i = 0; i < n; ++i) r.boxes_lidar[i] = toLidarFrame(r.boxes_world[i], poses[i]);
+
+  score(seq, r.boxes_lidar, config.eval, r.metrics, r.metrics_6m, r.has_scores);
+  if (r.has_scores) {
+    const auto raw_world = boxes::boxesPerFrame(tracked, n);
+    std::vector<std::vector<core::Box3>> raw(n);
+    for (std::size_t i = 0; i < n; ++i) raw[i] = toLidarFrame(raw_world[i], poses[i]);
+    bool unused = false;
+    score(seq, raw, config.eval, r.metrics_unsmoothed, r.metrics_unsmoothed_6m, unused);
+  }
+  return r;
+}
+
+}  // namespace unilips::pipeline

@@ -99,6 +99,20 @@ TEST(CuboidFit, LShapedPartialViewGivesTheFullFootprint) {
   EXPECT_GT(yawError(fitCuboid(pts, pca_only).yaw, truth.yaw), 10 * kDeg);
 }
 
+// Two sides and no top (the sensor below the roof): the hull is a right triangle, whose
+// rectangles along the legs and along the hypotenuse have the same area; closeness decides.
+TEST(CuboidFit, LShapeWithoutTopIsNotTakenAlongItsDiagonal) {
+  std::mt19937 rng(4);
+  const Eigen::Vector3d sensor(0, 0, 1.0);
+  for (double yaw : {0.2, 0.5, -1.1}) {  // both a length and a width side face the sensor
+    const core::Box3 truth = makeBox({9, -5, 0.9}, {4.2, 1.8, 1.8}, yaw);
+    const core::Box3 fit = fitCuboid(surfacePoints(truth, 800, rng, &sensor));
+    EXPECT_LT((fit.centre.head<2>() - truth.centre.head<2>()).norm(), 0.03) << yaw;
+    EXPECT_LT((fit.size_lwh - truth.size_lwh).head<2>().cwiseAbs().maxCoeff(), 0.03) << yaw;
+    EXPECT_LT(yawError(fit.yaw, truth.yaw), 0.5 * kDeg) << yaw;
+  }
+}
+
 TEST(CuboidFit, LongCarSeenFromBehindAndSide) {
   std::mt19937 rng(3);
   const Eigen::Vector3d sensor(0, 0, 1.7);

@@ -74,6 +74,20 @@ Extent extentAt(const std::vector<Eigen::Vector2d>& pts, double yaw) {
   return e;
 }
 
+// Mean distance of (at most ~512 of) the points to the nearest side of their rectangle at yaw:
+// the closeness criterion of L-shape fitting (Zhang et al. 2017).
+double meanDistanceToSides(const std::vector<Eigen::Vector2d>& xy, double yaw, const Extent& e) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const std::size_t stride = 1 + xy.size() / 512;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < xy.size(); i += stride, ++n) {
+    const double u = c * xy[i].x() + s * xy[i].y(), v = -s * xy[i].x() + c * xy[i].y();
+    sum += std::min({u - e.u0, e.u1 - u, v - e.v0, e.v1 - v});
+  }
+  return sum / static_cast<double>(n);
+}
+
 // Candidate yaws in [centre - half, centre + half]: the grid, the window's ends and every hull
 // edge direction (modulo 90 deg) inside the window.
 std::vector<double> candidateYaws(const std::vector<Eigen::Vector2d>& hull, double centre,
@@ -94,8 +108,9 @@ std::vector<double> candidateYaws(const std::vector<Eigen::Vector2d>& hull, doub
 }  // namespace
 
 core::Box3 fitCuboid(const std::vector<Eigen::Vector3f>& points, const CuboidConfig& config) {
-  if (!(config.yaw_step_deg > 0) || !(config.yaw_search_deg >= 0))
-    throw std::invalid_argument("fitCuboid: needs yaw_step_deg > 0 and yaw_search_deg >= 0");
+  if (!(config.yaw_step_deg > 0) || !(config.yaw_search_deg >= 0) || !(config.area_tolerance >= 0))
+    throw std::invalid_argument(
+        "fitCuboid: needs yaw_step_deg > 0, yaw_search_deg >= 0 and area_tolerance >= 0");
   core::Box3 box;
   if (points.empty()) return box;
   std::vector<Eigen::Vector2d> xy(points.size());
@@ -107,18 +122,34 @@ core::Box3 fitCuboid(const std::vector<Eigen::Vector3f>& points, const CuboidCon
   const double pca_yaw = principalYaw(xy);
   const std::vector<Eigen::Vector2d> hull = convexHull(xy);
   const double half = std::min(config.yaw_search_deg, 90.0) * kDegToRad;
-  double best_yaw = pca_yaw;
-  Extent best = extentAt(hull, pca_yaw);
+  struct Candidate {
+    double yaw;
+    Extent extent;
+  };
+  std::vector<Candidate> candidates{{pca_yaw, extentAt(hull, pca_yaw)}};
+  double min_area = candidates.front().extent.area();
   for (double yaw : candidateYaws(hull, pca_yaw, half, config.yaw_step_deg * kDegToRad)) {
-    const Extent e = extentAt(hull, yaw);
-    const double tol = 1e-9 * std::max(best.area(), 1e-6);
-    const bool smaller = e.area() < best.area() - tol;
-    const bool tie_nearer = std::abs(e.area() - best.area()) <= tol &&
-                            std::abs(yaw - pca_yaw) < std::abs(best_yaw - pca_yaw);
-    if (smaller || tie_nearer) best = e, best_yaw = yaw;
+    candidates.push_back({yaw, extentAt(hull, yaw)});
+    min_area = std::min(min_area, candidates.back().extent.area());
   }
-  double length = best.u1 - best.u0, width = best.v1 - best.v0;
-  const double cu = 0.5 * (best.u0 + best.u1), cv = 0.5 * (best.v0 + best.v1);
+  // Among the near-minimum areas, the rectangle whose sides the points hug.
+  const double band = min_area * (1 + config.area_tolerance) + 1e-12;
+  const Candidate* best = nullptr;
+  double best_gap = INFINITY;
+  for (const Candidate& c : candidates) {
+    if (c.extent.area() > band) continue;
+    const double gap = meanDistanceToSides(xy, c.yaw, c.extent);
+    const bool better =
+        gap < best_gap - 1e-12 ||
+        (gap <= best_gap + 1e-12 && (c.extent.area() < best->extent.area() ||
+                                     (c.extent.area() == best->extent.area() &&
+                                      std::abs(c.yaw - pca_yaw) < std::abs(best->yaw - pca_yaw))));
+    if (better) best = &c, best_gap = std::min(best_gap, gap);
+  }
+  double best_yaw = best->yaw;
+  const Extent e = best->extent;
+  double length = e.u1 - e.u0, width = e.v1 - e.v0;
+  const double cu = 0.5 * (e.u0 + e.u1), cv = 0.5 * (e.v0 + e.v1);
   const double c = std::cos(best_yaw), s = std::sin(best_yaw);
   box.centre = Eigen::Vector3d(c * cu - s * cv, s * cu + c * cv, 0.5 * (z0 + z1));
   if (width > length) std::swap(length, width), best_yaw += kPi / 2;

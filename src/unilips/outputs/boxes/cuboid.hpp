@@ -3,12 +3,17 @@
 // PCA to get an initial estimate of the yaw").
 //
 // The box is upright (yaw only). Its yaw starts from the principal axis of the bird's-eye-view
-// points (PCA of x, y) and is then chosen within +-yaw_search_deg of it as the yaw of the
-// minimum-area enclosing rectangle of the x/y points. The search runs over the convex hull: on a
-// grid of yaw_step_deg plus the directions of the hull's edges (the minimum-area rectangle of a
-// point set has a side along a hull edge, Freeman and Shapira 1975, so the minimum inside the
-// window is exact, not limited by the step). z spans the points. The length is the longer side
-// and the yaw its direction, in (-pi/2, pi/2] (a box is symmetric under a half turn).
+// points (PCA of x, y) and is then searched within +-yaw_search_deg of it for the minimum-area
+// enclosing rectangle of the x/y points. Areas are evaluated on the convex hull, on a grid of
+// yaw_step_deg plus the directions of the hull's edges (the minimum-area rectangle of a point
+// set has a side along a hull edge, Freeman and Shapira 1975, so the minimum inside the window is
+// exact, not limited by the step). A partial LiDAR view is often an L (two sides, no top): its
+// hull is a right triangle, whose rectangles along the legs and along the hypotenuse have the
+// same area. So among the yaws whose area is within area_tolerance of the minimum, the one whose
+// points lie closest to the rectangle's sides wins (mean distance to the nearest side, the
+// closeness criterion of Zhang et al. 2017, "Efficient L-shape fitting"). z spans the points.
+// The length is the longer side and the yaw its direction, in (-pi/2, pi/2] (a box is symmetric
+// under a half turn).
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -23,6 +28,10 @@ struct CuboidConfig {
   // arms points along its diagonal, 45 deg off.
   double yaw_search_deg = 45.0;
   double yaw_step_deg = 1.0;  // grid step of the search (deg, > 0)
+  // Relative excess over the minimum area within which rectangles compete on closeness (>= 0).
+  // Ours: 5 %, a few times the area noise of a sampled L, far below the 49 % that the enclosing
+  // rectangle of a 4.4 x 1.8 m car grows by 10 deg off its yaw.
+  double area_tolerance = 0.05;
 };
 
 // The box of the points (in their frame). Empty input: a zero box. One point, or points on one

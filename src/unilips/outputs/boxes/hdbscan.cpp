@@ -15,23 +15,27 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // lambda = 1 / distance; duplicate points (distance 0) get a large finite lambda instead.
 constexpr double kMinDistance = 1e-9;
 
-// Core distances (squared, m^2; +inf with fewer than k points) and each point's k nearest points
-// (itself included), row-major.
-struct CoreNeighbourhoods {
-  std::vector<float> core_sq;
-  std::vector<uint32_t> nearest;
-  std::size_t k = 0;
+// Float radius of the edge search: max_edge_m, with infinity as a radius that holds any input.
+float searchRadius(double max_edge_m) {
+  return static_cast<float>(std::min<double>(max_edge_m, 1e18));
+}
+
+// One radius query per point (sorted, the point itself first among equals) gives both the core
+// distance and the edge candidates: a core distance of max_edge_m or more keeps every edge of
+// the point at max_edge_m or above, so it only matters below, where the query holds it.
+struct Neighbourhoods {
+  std::vector<std::vector<core::Neighbor>> within;  // per point, all points closer than the radius
+  std::vector<float> core_sq;  // squared core distance, m^2; +inf when not below the radius
+  std::size_t k = 0;           // min_samples
 };
 
-CoreNeighbourhoods coreNeighbourhoods(const core::KdTree& tree, std::size_t k) {
+Neighbourhoods neighbourhoods(const core::KdTree& tree, std::size_t k, float radius) {
   const auto& pts = tree.points();
-  CoreNeighbourhoods out{std::vector<float>(pts.size(), kInf),
-                         std::vector<uint32_t>(pts.size() * k, 0), k};
+  Neighbourhoods out{std::vector<std::vector<core::Neighbor>>(pts.size()),
+                     std::vector<float>(pts.size(), kInf), k};
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto nn = tree.knn(pts[i], k);
-    if (nn.size() < k) continue;
-    out.core_sq[i] = nn.back().distance_sq;
-    for (std::size_t j = 0; j < k; ++j) out.nearest[i * k + j] = static_cast<uint32_t>(nn[j].index);
+    out.within[i] = tree.radius(pts[i], radius);
+    if (out.within[i].size() >= k) out.core_sq[i] = out.within[i][k - 1].distance_sq;
   }
   return out;
 }
@@ -45,36 +49,35 @@ struct Edge {
   }
 };
 
-// True when a point m of a's core neighbourhood closes a cycle a-m-b whose two other edges are
-// strictly lighter than the "long" edge a-b (length^2 d_sq, above both core distances): such an
-// edge is in no minimum spanning tree (cycle property), so skipping it changes nothing.
-bool bypassed(const std::vector<Eigen::Vector3f>& pts, const CoreNeighbourhoods& cn, uint32_t a,
+// True when a point m among a's min_samples nearest closes a cycle a-m-b whose two other edges
+// are strictly lighter than the "long" edge a-b (length^2 d_sq, above both core distances): such
+// an edge is in no minimum spanning tree (cycle property), so skipping it changes nothing.
+bool bypassed(const std::vector<Eigen::Vector3f>& pts, const Neighbourhoods& nb, uint32_t a,
               uint32_t b, float d_sq) {
-  for (std::size_t j = 0; j < cn.k; ++j) {
-    const uint32_t m = cn.nearest[a * cn.k + j];
-    if (m == a || m == b || !(cn.core_sq[m] < d_sq)) continue;
+  const auto& near = nb.within[a];
+  for (std::size_t j = 0; j < std::min(nb.k, near.size()); ++j) {
+    const auto m = static_cast<uint32_t>(near[j].index);
+    if (m == a || m == b || !(nb.core_sq[m] < d_sq)) continue;
     if ((pts[m] - pts[b]).squaredNorm() < d_sq) return true;
   }
   return false;
 }
 
-// Mutual-reachability edges shorter than max_edge_m, less the bypassed ones, sorted.
-std::vector<Edge> candidateEdges(const core::KdTree& tree, const CoreNeighbourhoods& cn,
-                                 double max_edge_m) {
+// Mutual-reachability edges shorter than the radius, less the bypassed ones, sorted.
+std::vector<Edge> candidateEdges(const core::KdTree& tree, const Neighbourhoods& nb, float radius) {
   const auto& pts = tree.points();
-  const auto radius = static_cast<float>(std::min<double>(max_edge_m, 1e18));
   const float max_sq = radius * radius;
   std::vector<Edge> edges;
   for (uint32_t a = 0; a < pts.size(); ++a) {
-    const float ca = cn.core_sq[a];
+    const float ca = nb.core_sq[a];
     if (!(ca < max_sq)) continue;
-    for (const auto& nb : tree.radius(pts[a], radius)) {
-      const auto b = static_cast<uint32_t>(nb.index);
+    for (const auto& n : nb.within[a]) {
+      const auto b = static_cast<uint32_t>(n.index);
       if (b <= a) continue;
-      const float cb = cn.core_sq[b];
-      const float w = std::max({nb.distance_sq, ca, cb});
+      const float cb = nb.core_sq[b];
+      const float w = std::max({n.distance_sq, ca, cb});
       if (!(w < max_sq)) continue;
-      if (nb.distance_sq > std::max(ca, cb) && bypassed(pts, cn, a, b, nb.distance_sq)) continue;
+      if (n.distance_sq > std::max(ca, cb) && bypassed(pts, nb, a, b, n.distance_sq)) continue;
       edges.push_back({w, a, b});
     }
   }
@@ -236,9 +239,10 @@ std::vector<int> hdbscan(const std::vector<Eigen::Vector3f>& points, const Hdbsc
   std::vector<int> labels(points.size(), -1);
   if (points.size() < static_cast<std::size_t>(config.min_cluster_size)) return labels;
   const core::KdTree tree(points);
-  const CoreNeighbourhoods cn =
-      coreNeighbourhoods(tree, static_cast<std::size_t>(config.min_samples));
-  const Hierarchy h = singleLinkage(points.size(), candidateEdges(tree, cn, config.max_edge_m));
+  const float radius = searchRadius(config.max_edge_m);
+  const Neighbourhoods nb =
+      neighbourhoods(tree, static_cast<std::size_t>(config.min_samples), radius);
+  const Hierarchy h = singleLinkage(points.size(), candidateEdges(tree, nb, radius));
   const Condensed c = condense(h, config.min_cluster_size);
   const std::vector<int> owner = selectClusters(c.clusters, config.allow_single_cluster);
   std::vector<int> renumber(c.clusters.size(), -1);

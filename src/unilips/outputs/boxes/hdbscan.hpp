@@ -29,8 +29,8 @@
 namespace unilips::boxes {
 
 struct HdbscanConfig {
-  // Fewest points of a cluster (points, >= 2). Ours: a pedestrian at 40 m leaves about 20
-  // downsampled points in a 3-scan window.
+  // Fewest points of a cluster (points, >= 2). Ours: a pedestrian at 40 m leaves about 15
+  // points of 0.3 m voxels in a 3-scan window.
   int min_cluster_size = 10;
   // Neighbours that define the core distance (points, >= 1, the point itself included).
   int min_samples = 5;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -230,4 +231,18 @@ TEST(DetectBoxes, RejectsInvalidInput) {
 }
 
 }  // namespace
+// Clusters without a movable label (out of every camera's view) are classed by their size.
+TEST(DetectBoxes, UnlabelledClustersAreClassedByTheirSize) {
+  Scene s = makeScene({kCar, kPedestrian}, 3, {0, 0}, {2, 2}, 0, 4);
+  for (auto& scan : s.scans) std::fill(scan.labels.begin(), scan.labels.end(), 0);
+  const auto boxes = detectBoxes(s.scans, 1);
+  ASSERT_EQ(boxes.size(), 2u);
+  const core::Box3* car = findLabel(boxes, lbl::kCar);
+  const core::Box3* person = findLabel(boxes, lbl::kPerson);
+  ASSERT_NE(car, nullptr);
+  ASSERT_NE(person, nullptr);
+  EXPECT_LT((person->centre - truthIn(kPedestrian, 1)).head<2>().norm(), 0.2);
+  EXPECT_LT((car->centre - truthIn(kCar, 1)).head<2>().norm(), 0.2);
+}
+
 }  // namespace unilips::boxes

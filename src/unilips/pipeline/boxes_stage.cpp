@@ -32,7 +32,8 @@ std::vector<boxes::MovingScan> movingScans(const std::vector<std::vector<Eigen::
     for (std::size_t k = 0; k < scans[i].size() && k < moving[i].size(); ++k) {
       if (!moving[i][k]) continue;
       out[i].points_sensor.push_back(scans[i][k]);
-      out[i].labels.push_back(k < labels[i].size() ? labels[i][k] : core::label::kUnlabeled);
+      out[i].labels.push_back(i < labels.size() && k < labels[i].size() ? labels[i][k]
+                                                                    : core::label::kUnlabeled);
     }
   }
   return out;

@@ -43,8 +43,9 @@ struct BoxesStageResult {
   double detect_s = 0, track_s = 0, smooth_s = 0;                    // wall time
 };
 
-// scans: deskewed scans in their LiDAR frames; poses: refined T'; labels / moving: the fusion
-// stage's final per-point labels (moving-* ids) and moving flags.
+// scans: deskewed scans in their LiDAR frames; poses: refined T'; labels: per-point class
+// evidence for the boxes' classes -- the lifted labels (0 out of view; may be empty: classes by
+// size); moving: the fusion stage's moving flags.
 BoxesStageResult runBoxes(const io::Sequence& seq,
                           const std::vector<std::vector<Eigen::Vector3f>>& scans,
                           const std::vector<Eigen::Isometry3d>& poses,

@@ -1,5 +1,7 @@
 #include "unilips/pipeline/metrics.hpp"
 
+#include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 
 #include "unilips/core/labels.hpp"
@@ -92,6 +94,25 @@ void addBoxesMetrics(const BoxesStageResult& r, Metrics& m) {
   put("_unsmoothed", r.metrics_unsmoothed, r.metrics_unsmoothed_6m);
   for (const auto& c : r.metrics.per_class)
     m["boxes.ap." + std::string(core::labelName(c.label))] = c.ap_pct;
+}
+
+void addDensifyMetrics(const DensifyStageResult& r, Metrics& m) {
+  if (!r.ran) return;
+  m["runtime.densify_s"] = r.densify_s;
+  m["depth.density_ratio"] = r.density_ratio_all;
+  const auto bin = [](double lo, double hi) { return fmt::format("_{:g}_{:g}", lo, hi); };
+  for (std::size_t b = 0; b < r.dense_depth.size(); ++b) {
+    const eval::DepthBinMetrics& d = r.dense_depth[b];
+    const eval::DepthBinMetrics& w = r.raw_depth[b];
+    const std::string k = bin(d.lo_m, d.hi_m);
+    m["depth.mae" + k] = d.mae_m;
+    m["depth.rmse" + k] = d.rmse_m;
+    m["depth.coverage_pct" + k] = 100.0 * d.coverage;
+    m["depth.raw_mae" + k] = w.mae_m;
+    m["depth.raw_rmse" + k] = w.rmse_m;
+    m["depth.raw_coverage_pct" + k] = 100.0 * w.coverage;
+    if (b < r.density_ratio.size()) m["depth.density_ratio" + k] = r.density_ratio[b];
+  }
 }
 
 void addFusionMetrics(const FusionStageResult& r, Metrics& m) {

@@ -6,6 +6,7 @@
 
 #include "unilips/io/sequence.hpp"
 #include "unilips/pipeline/boxes_stage.hpp"
+#include "unilips/pipeline/densify_stage.hpp"
 #include "unilips/pipeline/fusion_stage.hpp"
 #include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
@@ -38,6 +39,11 @@ void addFusionMetrics(const FusionStageResult& result, Metrics& metrics);
 // _unsmoothed for the tracker's boxes (ablation without the spline), boxes.tracks,
 // runtime.boxes_s.
 void addBoxesMetrics(const BoxesStageResult& result, Metrics& metrics);
+
+// depth.mae_<lo>_<hi> / rmse / coverage_pct of the dense depth maps per ground-truth depth bin
+// (and depth.raw_* for the raw scan's), depth.density_ratio (all points within the last edge)
+// and depth.density_ratio_<lo>_<hi>, runtime.densify_s.
+void addDensifyMetrics(const DensifyStageResult& result, Metrics& metrics);
 
 std::string metricsJson(const Metrics& metrics);
 

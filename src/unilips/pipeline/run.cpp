@@ -64,6 +64,12 @@ std::string boxesLogLines(const BoxesStageResult& b) {
       b.tracks.size());
 }
 
+std::string densifyLogLines(const DensifyStageResult& d) {
+  if (!d.ran) return "densify skipped (densify.enabled: false)\n";
+  return fmt::format("densify {:.2f} s: {} dense points from {} raw ({:.2f} x)\n", d.densify_s,
+                     d.dense_points, d.raw_points, d.density_ratio_all);
+}
+
 std::string fusionLogLines(const FusionStageResult& f) {
   return fmt::format(
       "fusion {:.2f} s (accumulation {:.2f}, propagation {:.2f}, IWU {:.2f}, "
@@ -141,13 +147,17 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                 config.fusion, config.mapping, progress);
   writeFusionOutputs(tmp, *seq, mapped.map, fused);
   const BoxesStageResult boxed = runBoxes(*seq, lidar.deskewed, mapped.refined.T_world_scan,
-                                          fused.labels, fused.moving, config.boxes, progress);
+                                          lifted.lifted, fused.moving, config.boxes, progress);
   if (boxed.ran) writeBoxesOutputs(tmp, *seq, boxed);
+  const DensifyStageResult dense = runDensify(
+      *seq, lidar.deskewed, mapped.refined.T_world_scan, mapped.map.points, fused.map_labels,
+      fused.in_refined, fused.labels, fused.moving, boxed.tracks, config.densify, tmp, progress);
   Metrics metrics = lidarBranchMetrics(*seq, lidar);
   addMappingMetrics(*seq, mapped, metrics);
   addImageMetrics(lifted, metrics);
   addFusionMetrics(fused, metrics);
   addBoxesMetrics(boxed, metrics);
+  addDensifyMetrics(dense, metrics);
   RunSummary summary;
   summary.frames = seq->numFrames();
   summary.metrics_json = metricsJson(metrics);
@@ -161,7 +171,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                   lidar.frames_with_imu, lidar.mos_s, mapped.mapping_s,
                   mapped.refined.keyframes.size(), mapped.refined.loops.size(), mapped.map_s,
                   mapped.map.points.size(),
-                  imageLogLines(lifted) + fusionLogLines(fused) + boxesLogLines(boxed)));
+                  imageLogLines(lifted) + fusionLogLines(fused) + boxesLogLines(boxed) +
+                      densifyLogLines(dense)));
   io::writeTextAtomic(tmp / "run.yaml", runYaml(input, config));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);

@@ -22,7 +22,9 @@ std::string fusionYaml(const RunConfig& c) {
       "  moving_min_neighbours: {}\niwu:\n  alpha: {}\n  tau_s: {}\n  r_max_m: {}\n"
       "  correspondence_m: {}\n  initial_p: {}\n  c_unlabelled: {}\n"
       "  one_update_per_map_point_per_scan: {}\n  else_search_m: {}\n"
-      "  free_space_evidence: {}\nfseg:\n  mask_generator: \"{}\"\n  closed_set:{}\n"
+      "  free_space_evidence: {}\n  free_space_pixel_deg: {}\n  free_space_neighbourhood_px: {}\n"
+      "  free_space_margin_m: {}\n  free_space_margin_per_m: {}\n  free_space_max_range_m: {}\n"
+      "fseg:\n  mask_generator: \"{}\"\n  closed_set:{}\n"
       "  captioner: \"{}\"\n  image_text_scorer: \"{}\"\n  text_embeddings: \"{}\"\n"
       "  pixel_scorer: \"{}\"\n  pixel_text_embeddings: \"{}\"\n  vocabulary: \"{}\"\n"
       "  top_k: {}\n  tight_crop_scale: {}\n  caption_crop_scale: {}\n  pixel_crop_scale: {}\n"
@@ -31,11 +33,13 @@ std::string fusionYaml(const RunConfig& c) {
       f.semantics.correspondence_m, f.moving.no_correspondence_m, f.moving.neighbour_radius_m,
       f.moving.min_neighbours, w.alpha, w.tau_s, w.r_max_m, w.correspondence_m, w.initial_p,
       w.c_unlabelled, w.one_update_per_map_point_per_scan, w.else_search_m, w.free_space_evidence,
-      e.mask_generator.string(), closed_set.empty() ? std::string(" []") : closed_set,
-      e.captioner.string(), e.image_text_scorer.string(), e.text_embeddings.string(),
-      e.pixel_scorer.string(), e.pixel_text_embeddings.string(), e.vocabulary.string(), ec.top_k,
-      ec.tight_crop_scale, ec.caption_crop_scale, ec.pixel_crop_scale, ec.min_crop_px,
-      ec.mask_downsample, ec.min_mask_pixels, ec.num_threads);
+      w.free_space.image.res_deg, w.free_space.image.neighbourhood_px, w.free_space.margin_m,
+      w.free_space.margin_per_m, w.free_space.max_range_m, e.mask_generator.string(),
+      closed_set.empty() ? std::string(" []") : closed_set, e.captioner.string(),
+      e.image_text_scorer.string(), e.text_embeddings.string(), e.pixel_scorer.string(),
+      e.pixel_text_embeddings.string(), e.vocabulary.string(), ec.top_k, ec.tight_crop_scale,
+      ec.caption_crop_scale, ec.pixel_crop_scale, ec.min_crop_px, ec.mask_downsample,
+      ec.min_mask_pixels, ec.num_threads);
 }
 
 }  // namespace

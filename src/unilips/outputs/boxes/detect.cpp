@@ -82,11 +82,28 @@ uint16_t votingClass(uint16_t label) {
 struct Cluster {
   std::vector<Eigen::Vector3f> all, centre;
   std::array<int, core::label::kMotorcyclist + 1> votes{};
+  int static_votes = 0;  // points labelled with a class that does not move (road, building...)
+  bool staticBySemantics() const {
+    int movable = 0;
+    for (const int v : votes) movable += v;
+    return static_votes > movable;
+  }
   uint16_t label() const {
     const auto best = std::max_element(votes.begin() + 1, votes.end());  // first max: smaller id
-    return *best > 0 ? static_cast<uint16_t>(best - votes.begin()) : core::label::kCar;
+    return *best > 0 ? static_cast<uint16_t>(best - votes.begin()) : 0;
   }
 };
+
+// Ours (the paper takes every class from the semantics): a cluster none of whose points carries
+// a movable label -- out of every camera's view -- is classed by its fitted size (m), before the
+// minimum size is applied.
+uint16_t classFromShape(const core::Box3& box) {
+  const double l = box.size_lwh.x(), w = box.size_lwh.y(), h = box.size_lwh.z();
+  if (l > 6.0 || h > 2.6) return core::label::kTruck;
+  if (l <= 1.2 && w <= 1.0 && h >= 1.0) return core::label::kPerson;
+  if (l <= 2.3 && w <= 1.0 && h >= 1.0) return core::label::kBicyclist;
+  return core::label::kCar;
+}
 
 void checkInputs(const std::vector<MovingScan>& scans, std::size_t centre,
                  const DetectConfig& config) {
@@ -128,15 +145,18 @@ std::vector<core::Box3> detectBoxes(const std::vector<MovingScan>& scans, std::s
     if (window.from_centre[i]) cl.centre.push_back(window.points[i]);
     const uint16_t v = votingClass(window.labels[i]);
     if (v > 0 && v < cl.votes.size()) ++cl.votes[v];
+    if (v == 0 && window.labels[i] != core::label::kUnlabeled) ++cl.static_votes;
   }
 
   std::vector<core::Box3> boxes;
   boxes.reserve(clusters.size());
   for (const Cluster& cl : clusters) {
+    if (config.drop_static_clusters && cl.staticBySemantics()) continue;
     const bool on_centre = config.fit_on_current_scan &&
                            cl.centre.size() >= static_cast<std::size_t>(config.min_points);
     core::Box3 box = fitCuboid(on_centre ? cl.centre : cl.all, config.cuboid);
     box.label = cl.label();
+    if (box.label == 0) box.label = classFromShape(box);
     enforceMinimumSize(box, Eigen::Vector3d::Zero(), minimumSizeFor(box.label));
     const auto n = static_cast<double>(cl.all.size());
     box.score = n / (n + config.score_half_points);

@@ -9,7 +9,11 @@
 // points are clustered, and every window point takes the cluster of its voxel. Per cluster:
 //  - class: the most frequent static class (core::toStatic) among its points' movable labels,
 //    bicycle and motorcycle counted as bicyclist and motorcyclist (a moving one is ridden), ties
-//    to the smaller id; car when none is movable;
+//    to the smaller id; when none is movable (ours: e.g. out of every camera's view), by the
+//    fitted size: longer than 6 m or taller than 2.6 m truck, at most 1.2 x 1.0 m and at least
+//    1 m tall person, at most 2.3 x 1.0 m bicyclist, otherwise car;
+//  - clusters whose labelled points are mostly of non-movable classes are dropped (ours,
+//    drop_static_clusters; unlabelled points do not vote);
 //  - cuboid: objects move between scans (a car at 15 m/s is smeared by about 3 m over a 3-scan
 //    window at 10 Hz), so with fit_on_current_scan the box is fitted to the cluster's points of
 //    the centre scan when there are at least min_points of them, otherwise to all its points;
@@ -58,6 +62,9 @@ struct DetectConfig {
   int min_points = 10;
   bool fit_on_current_scan = true;  // false: fit to all the cluster's window points
   double score_half_points = 50;    // window points at which the score is 0.5 (points, > 0)
+  // Ours: a cluster most of whose labelled points carry a class that does not move (road,
+  // building, vegetation...) is a false moving candidate and makes no box.
+  bool drop_static_clusters = true;
 };
 
 // Boxes at scan `centre` of `scans` (the window is the scans within window_scans / 2 of it,

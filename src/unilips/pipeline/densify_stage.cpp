@@ -1,0 +1,202 @@
+#include "unilips/pipeline/densify_stage.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "unilips/io/image_png.hpp"
+#include "unilips/io/kitti_bin.hpp"
+#include "unilips/outputs/densify/depth_map.hpp"
+#include "unilips/pipeline/timing.hpp"
+
+namespace unilips::pipeline {
+namespace fs = std::filesystem;
+namespace {
+
+Eigen::Isometry3d boxPose(const core::Box3& b) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = b.centre;
+  T.linear() = Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+// Per track, the moving points of its measured frames inside its box (grown by margin_m), in
+// the box frame, with the frame they came from.
+struct ObjectCloud {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<int> frame;
+};
+
+std::vector<ObjectCloud> objectClouds(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                                      const std::vector<Eigen::Isometry3d>& poses,
+                                      const std::vector<std::vector<uint8_t>>& moving,
+                                      const std::vector<boxes::Track>& tracks, double margin_m) {
+  std::vector<ObjectCloud> out(tracks.size());
+  tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
+    for (const boxes::TrackState& s : tracks[t].states) {
+      if (!s.measured || s.frame < 0 || static_cast<std::size_t>(s.frame) >= scans.size())
+        continue;
+      const auto f = static_cast<std::size_t>(s.frame);
+      const Eigen::Isometry3f T_box_lidar = (boxPose(s.box).inverse() * poses[f]).cast<float>();
+      const Eigen::Vector3f half = (s.box.size_lwh / 2.0).cast<float>() +
+                                   Eigen::Vector3f::Constant(static_cast<float>(margin_m));
+      for (std::size_t k = 0; k < scans[f].size() && k < moving[f].size(); ++k) {
+        if (!moving[f][k]) continue;
+        const Eigen::Vector3f p = T_box_lidar * scans[f][k];
+        if ((p.cwiseAbs() - half).maxCoeff() > 0) continue;
+        out[t].points.push_back(p);
+        out[t].frame.push_back(s.frame);
+      }
+    }
+  });
+  return out;
+}
+
+// The tracked objects at frame i: each track alive then, with its points from other frames.
+std::vector<densify::PlacedObject> placedObjects(const std::vector<boxes::Track>& tracks,
+                                                 const std::vector<ObjectCloud>& clouds,
+                                                 const Eigen::Isometry3d& T_world_lidar, int i) {
+  std::vector<densify::PlacedObject> out;
+  const Eigen::Isometry3d T_lidar_world = T_world_lidar.inverse();
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    const auto& states = tracks[t].states;
+    const auto it = std::find_if(states.begin(), states.end(),
+                                 [i](const boxes::TrackState& s) { return s.frame == i; });
+    if (it == states.end()) continue;
+    densify::PlacedObject o;
+    o.label = tracks[t].label;
+    o.T_sensor_object = T_lidar_world * boxPose(it->box);
+    for (std::size_t k = 0; k < clouds[t].points.size(); ++k)
+      if (clouds[t].frame[k] != i) o.points_object.push_back(clouds[t].points[k]);
+    if (!o.points_object.empty()) out.push_back(std::move(o));
+  }
+  return out;
+}
+
+// The dense points the camera can see: the occlusion culling again, about the camera centre
+// (the dense frame was culled about the LiDAR; the camera looks from elsewhere, and a z-buffer
+// alone lets background points through the gaps between foreground points).
+std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& points_lidar,
+                                         const core::Camera& camera,
+                                         const DensifyStageConfig& config) {
+  if (!config.cull_per_camera) return points_lidar;
+  const Eigen::Isometry3f T = camera.T_cam_lidar.cast<float>();
+  std::vector<Eigen::Vector3f> in_camera(points_lidar.size());
+  for (std::size_t k = 0; k < points_lidar.size(); ++k) in_camera[k] = T * points_lidar[k];
+  const std::vector<uint8_t> visible = densify::visibleMask(in_camera, config.frame.culling);
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(points_lidar.size());
+  for (std::size_t k = 0; k < points_lidar.size(); ++k)
+    if (visible[k]) out.push_back(points_lidar[k]);
+  return out;
+}
+
+// The dense frame and per camera the dense and raw depth maps (and the truth, when present).
+struct FrameProducts {
+  std::size_t dense_points = 0;
+  std::vector<Eigen::Vector3f> dense;
+  std::vector<cv::Mat> dense_depth, raw_depth, gt_depth;
+};
+
+}  // namespace
+
+DensifyStageResult runDensify(const io::Sequence& seq,
+                              const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                              const std::vector<Eigen::Isometry3d>& poses,
+                              const std::vector<Eigen::Vector3f>& map_points,
+                              const std::vector<uint16_t>& map_labels,
+                              const std::vector<uint8_t>& in_refined,
+                              const std::vector<std::vector<uint16_t>>& labels,
+                              const std::vector<std::vector<uint8_t>>& moving,
+                              const std::vector<boxes::Track>& tracks,
+                              const DensifyStageConfig& config, const fs::path& out,
+                              const Progress& progress) {
+  DensifyStageResult r;
+  if (!config.enabled) return r;
+  r.ran = true;
+  const auto t0 = Clock::now();
+  std::vector<Eigen::Vector3f> refined;
+  std::vector<uint16_t> refined_labels;
+  for (std::size_t m = 0; m < map_points.size(); ++m)
+    if (in_refined[m]) {
+      refined.push_back(map_points[m]);
+      refined_labels.push_back(m < map_labels.size() ? map_labels[m] : 0);
+    }
+  const densify::StaticMapTiles tiles(std::move(refined), std::move(refined_labels));
+  const std::vector<ObjectCloud> clouds =
+      config.tracked_objects ? objectClouds(scans, poses, moving, tracks, config.object_margin_m)
+                             : std::vector<ObjectCloud>{};
+  const auto& cameras = seq.cameras();
+  eval::DepthEvaluator dense_eval(eval::DepthEvalConfig{config.bin_edges_m, {}});
+  eval::DepthEvaluator raw_eval(eval::DepthEvalConfig{config.bin_edges_m, {}});
+  eval::DensityAccumulator density(config.bin_edges_m);
+  const std::size_t n = scans.size();
+  const auto frame = [&](std::size_t i, FrameProducts& p) {
+    const core::PointCloud raw = seq.scan(i);
+    const std::vector<float>& intensity =
+        raw.intensity.size() == scans[i].size() ? raw.intensity : std::vector<float>{};
+    const auto objects = config.tracked_objects
+                             ? placedObjects(tracks, clouds, poses[i], static_cast<int>(i))
+                             : std::vector<densify::PlacedObject>{};
+    const densify::DenseFrame d =
+        densify::densifyFrame(tiles, poses[i], scans[i], intensity,
+                              labels.size() > i ? labels[i] : std::vector<uint16_t>{}, objects,
+                              config.frame);
+    p.dense_points = d.points.size();
+    const std::string name = seq.frameName(i);
+    if (config.write_scans) {
+      core::PointCloud cloud;
+      cloud.xyz = d.points;
+      cloud.intensity = d.intensity;
+      io::writeKittiBin(out / "dense" / "velodyne" / (name + ".bin"), cloud);
+    }
+    for (std::size_t c = 0; c < cameras.size(); ++c) {
+      cv::Mat depth = densify::projectDepth(visibleFrom(d.points, cameras[c], config), cameras[c]);
+      io::writeDepthPng(out / "dense" / ("depth_" + cameras[c].name) / (name + ".png"), depth);
+      const auto gt = seq.depth(c, i);
+      if (!gt) continue;
+      p.gt_depth.push_back(*gt);
+      p.dense_depth.push_back(depth);
+      p.raw_depth.push_back(densify::projectDepth(scans[i], cameras[c]));
+    }
+    p.dense = d.points;
+  };
+  // Frames in parallel batches; the scores are added in frame order (deterministic).
+  constexpr std::size_t kBatch = 8;
+  for (std::size_t b = 0; b < n; b += kBatch) {
+    if (progress) progress("densify", static_cast<int>(b), static_cast<int>(n));
+    const std::size_t e = std::min(n, b + kBatch);
+    std::vector<FrameProducts> products(e - b);
+    tbb::parallel_for(b, e, [&](std::size_t i) { frame(i, products[i - b]); });
+    for (std::size_t i = b; i < e; ++i) {
+      FrameProducts& p = products[i - b];
+      r.dense_points += p.dense_points;
+      r.raw_points += scans[i].size();
+      density.addPoints(p.dense, scans[i]);
+      for (std::size_t k = 0; k < p.gt_depth.size(); ++k) {
+        dense_eval.add(p.gt_depth[k], p.dense_depth[k]);
+        raw_eval.add(p.gt_depth[k], p.raw_depth[k]);
+      }
+    }
+  }
+  if (progress) progress("densify", static_cast<int>(n), static_cast<int>(n));
+  r.density_ratio = density.ratio();
+  std::size_t dense_all = 0, raw_all = 0;
+  for (std::size_t b = 0; b < density.denseCounts().size(); ++b) {
+    dense_all += density.denseCounts()[b];
+    raw_all += density.rawCounts()[b];
+  }
+  r.density_ratio_all = raw_all ? static_cast<double>(dense_all) / static_cast<double>(raw_all)
+                                : std::numeric_limits<double>::quiet_NaN();
+  r.has_depth_scores = dense_eval.imagesAdded() > 0;
+  if (r.has_depth_scores) {
+    r.dense_depth = dense_eval.result();
+    r.raw_depth = raw_eval.result();
+  }
+  r.densify_s = secondsSince(t0);
+  return r;
+}
+
+}  // namespace unilips::pipeline

@@ -93,3 +93,41 @@ iwu:                      # Iterative Weighted Update f_IWU (§3.3; src/unilips/
   one_update_per_map_point_per_scan: true  # ours: false = one update per scan point
   else_search_m: 1.0      # ours: the else-branch updates the nearest map point within this
   free_space_evidence: false  # ours: true adds P <- alpha P for map points a scan saw through
+  # The free-space test (ours): a map point is seen through when the scan's min-filtered range
+  # image returns beyond d + margin_m + margin_per_m * d along its direction. On the 100-frame
+  # drive (BENCHMARK.md, "Fusion"): these defaults SA 99.87 / DA 92.31; 0.2 deg pixels and 5 % of
+  # the range SA 98.48 / DA 93.59; without the 3x3 min filter grazing ground is "seen through"
+  # (SA 65.8).
+  free_space_pixel_deg: 0.4
+  free_space_neighbourhood_px: 1
+  free_space_margin_m: 0.3
+  free_space_margin_per_m: 0.01
+  free_space_max_range_m: 80
+
+boxes:                    # 3D boxes and tracks of moving objects (§3.4; src/unilips/outputs/boxes)
+  enabled: true
+  smooth: true            # the paper's spline fit of x/y and cos/sin(yaw); false = tracker boxes
+  window_scans: 3         # paper: moving points of 3 consecutive scans, aligned with T'
+  voxel_m: 0.3            # ours: downsampling before HDBSCAN
+  min_cluster_size: 10    # HDBSCAN (ours)
+  min_samples: 5          # HDBSCAN core distance: k-th neighbour, the point itself counted
+  max_edge_m: 1.0         # ours: MST edges longer than this are not built (objects > 1 m apart)
+  drop_static_clusters: true  # ours: clusters labelled mostly non-movable make no box
+  gate_m: 2.0             # tracker association gate on bird's-eye centre distance (+0.1 s x speed)
+  min_hits: 3             # a track is confirmed after this many matched frames
+  max_misses: 5           # ... and ends after more unmatched frames than this
+  knot_spacing_s: 0.5     # spline knots (ours; the paper gives none)
+
+densify:                  # dense scans and depth maps (§3.4; src/unilips/outputs/densify)
+  enabled: true
+  write_scans: true       # dense/velodyne/<frame>.bin: ~12 MB per hdl64 frame
+  tracked_objects: true   # re-introduce each tracked object's accumulated points at its box pose
+  cull_per_camera: true   # ours: depth maps cull again about each camera centre
+  depth_window_half_px: 2 # ours: and over a sliding 5x5 window in the image (0 = off)
+  max_range_m: 250        # map points farther from the sensor are not used, m
+  culling_rule: adaptive  # paper: r <= r_min + base_m + alpha r; also none | fixed | zbuffer
+  azimuth_bin_deg: 0.2    # spherical bins (the paper gives none), deg
+  elevation_bin_deg: 0.2
+  alpha: 0.05             # T(r) = base_m + alpha r (the paper: "alpha small")
+  base_m: 1.0             # the paper's 1 m
+  fixed_threshold_m: 1.0  # culling_rule fixed: r <= r_min + this

@@ -66,7 +66,7 @@ namespace {
 void printSummary(const std::string& metrics_json) {
   const auto m = nlohmann::json::parse(metrics_json);
   const auto value = [&](const char* key) -> std::string {
-    if (!m.contains(key)) return "-";
+    if (!m.contains(key) || !m[key].is_number()) return "-";
     const std::string k = key;
     const double v = m[key].get<double>();
     return k.size() > 2 && k.substr(k.size() - 2) == "_m" ? fmt::format("{:.3f}", v)
@@ -82,19 +82,32 @@ void printSummary(const std::string& metrics_json) {
          {"propagated", "semantics.miou_propagated"},
          {"final", "semantics.miou_final"},
          {"6 categories", "semantics.cat_miou_final"}}},
+       {"boxes (nuScenes)",
+        {{"mAP %", "boxes.map"},
+         {"NDS %", "boxes.nds"},
+         {"ATE m", "boxes.ate_m"},
+         {"AOE rad", "boxes.aoe_rad"}}},
+       {"dense depth MAE m",
+        {{"0-80", "depth.mae_0_80"},
+         {"80-150", "depth.mae_80_150"},
+         {"150-250", "depth.mae_150_250"},
+         {"raw 0-80", "depth.raw_mae_0_80"},
+         {"density x", "depth.density_ratio"}}},
        {"runtime s",
         {{"odometry", "runtime.odometry_s"},
          {"f_mos", "runtime.mos_init_s"},
          {"mapping", "runtime.mapping_s"},
          {"map", "runtime.static_map_s"},
          {"lifting", "runtime.lifting_s"},
-         {"fusion", "runtime.fusion_s"}}}};
+         {"fusion", "runtime.fusion_s"},
+         {"boxes", "runtime.boxes_s"},
+         {"densify", "runtime.densify_s"}}}};
   fmt::print("\nsummary (metrics.json has every figure):\n");
   for (const auto& [stage, figures] : rows) {
     std::string line = fmt::format("  {:<19}", stage);
     bool any = false;
     for (const auto& [name, key] : figures) {
-      any = any || m.contains(key);
+      any = any || (m.contains(key) && m[key].is_number());
       line += fmt::format("  {} {}", name, value(key));
     }
     if (any) fmt::print("{}\n", line);
@@ -110,7 +123,8 @@ int runRun(const fs::path& input, const fs::path& out, const pipeline::RunConfig
         bars.try_emplace(stage, stage).first->second.update(done, total);
       });
   std::vector<std::string> written;
-  for (const char* sub : {"poses", "mos_init", "map", "seg2d", "lifted", "labels", "mos"})
+  for (const char* sub :
+       {"poses", "mos_init", "map", "seg2d", "lifted", "labels", "mos", "boxes", "dense"})
     if (fs::exists(out / sub)) written.push_back(std::string(sub) + "/");
   fmt::print("wrote {} ({} frames): {}, metrics.json, log.txt, run.yaml\n", out.string(), s.frames,
              fmt::join(written, ", "));
@@ -129,6 +143,8 @@ int runDemo(const fs::path& out, int frames) {
   runInfo(drive);
   pipeline::RunConfig run;
   run.overwrite = true;
+  // The dense scans of 100 frames take 1.2 GB; the demo writes the depth maps only.
+  run.densify.write_scans = false;
   fmt::print("\nunilips demo: running the pipeline into {}\n", (out / "run").string());
   return runRun(drive, out / "run", run);
 }

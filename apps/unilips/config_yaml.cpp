@@ -41,6 +41,66 @@ void applySection(const std::filesystem::path& file, const YAML::Node& root,
   }
 }
 
+// The boxes: and densify: sections.
+void applyOutputSections(const std::filesystem::path& file, const YAML::Node& root,
+                         pipeline::RunConfig& c) {
+  auto& b = c.boxes;
+  applySection(
+      file, root, "boxes",
+      {{"enabled", [&](const YAML::Node& n) { b.enabled = n.as<bool>(); }},
+       {"smooth", [&](const YAML::Node& n) { b.smooth = n.as<bool>(); }},
+       {"window_scans", [&](const YAML::Node& n) { b.detect.window_scans = n.as<int>(); }},
+       {"voxel_m", [&](const YAML::Node& n) { b.detect.voxel_m = n.as<double>(); }},
+       {"min_cluster_size",
+        [&](const YAML::Node& n) { b.detect.hdbscan.min_cluster_size = n.as<int>(); }},
+       {"min_samples", [&](const YAML::Node& n) { b.detect.hdbscan.min_samples = n.as<int>(); }},
+       {"max_edge_m", [&](const YAML::Node& n) { b.detect.hdbscan.max_edge_m = n.as<double>(); }},
+       {"drop_static_clusters",
+        [&](const YAML::Node& n) { b.detect.drop_static_clusters = n.as<bool>(); }},
+       {"gate_m", [&](const YAML::Node& n) { b.tracker.gate_m = n.as<double>(); }},
+       {"min_hits", [&](const YAML::Node& n) { b.tracker.min_hits = n.as<int>(); }},
+       {"max_misses", [&](const YAML::Node& n) { b.tracker.max_misses = n.as<int>(); }},
+       {"knot_spacing_s",
+        [&](const YAML::Node& n) { b.smoothing.knot_spacing_s = n.as<double>(); }}});
+  if (b.detect.window_scans < 1 || b.detect.window_scans % 2 == 0 || !(b.detect.voxel_m > 0) ||
+      b.detect.hdbscan.min_cluster_size < 2 || b.detect.hdbscan.min_samples < 1 ||
+      !(b.detect.hdbscan.max_edge_m > 0) || !(b.tracker.gate_m > 0) || b.tracker.min_hits < 1 ||
+      b.tracker.max_misses < 0 || !(b.smoothing.knot_spacing_s > 0))
+    throw io::InputError(file,
+                         "boxes: window_scans must be odd >= 1, min_cluster_size >= 2, "
+                         "min_samples and min_hits >= 1, max_misses >= 0, distances > 0");
+  auto& d = c.densify;
+  auto& cu = d.frame.culling;
+  applySection(
+      file, root, "densify",
+      {{"enabled", [&](const YAML::Node& n) { d.enabled = n.as<bool>(); }},
+       {"write_scans", [&](const YAML::Node& n) { d.write_scans = n.as<bool>(); }},
+       {"tracked_objects", [&](const YAML::Node& n) { d.tracked_objects = n.as<bool>(); }},
+       {"cull_per_camera", [&](const YAML::Node& n) { d.cull_per_camera = n.as<bool>(); }},
+       {"depth_window_half_px", [&](const YAML::Node& n) { d.depth_window_half_px = n.as<int>(); }},
+       {"max_range_m", [&](const YAML::Node& n) { d.frame.max_range_m = n.as<double>(); }},
+       {"culling_rule",
+        [&](const YAML::Node& n) {
+          const auto v = n.as<std::string>();
+          const std::map<std::string, densify::CullingRule> rules = {
+              {"none", densify::CullingRule::none},
+              {"fixed", densify::CullingRule::fixed},
+              {"adaptive", densify::CullingRule::adaptive},
+              {"zbuffer", densify::CullingRule::zbuffer}};
+          if (!rules.count(v))
+            throw std::invalid_argument("'" + v + "' is not none, fixed, adaptive or zbuffer");
+          cu.rule = rules.at(v);
+        }},
+       {"azimuth_bin_deg", [&](const YAML::Node& n) { cu.azimuth_bin_deg = n.as<double>(); }},
+       {"elevation_bin_deg", [&](const YAML::Node& n) { cu.elevation_bin_deg = n.as<double>(); }},
+       {"alpha", [&](const YAML::Node& n) { cu.alpha = n.as<double>(); }},
+       {"base_m", [&](const YAML::Node& n) { cu.base_m = n.as<double>(); }},
+       {"fixed_threshold_m", [&](const YAML::Node& n) { cu.fixed_threshold_m = n.as<double>(); }}});
+  if (!(d.frame.max_range_m > 0) || d.depth_window_half_px < 0 || !(cu.azimuth_bin_deg > 0) ||
+      !(cu.elevation_bin_deg > 0) || cu.alpha < 0 || cu.base_m < 0 || cu.fixed_threshold_m < 0)
+    throw io::InputError(file, "densify: range and bins must be > 0, thresholds >= 0");
+}
+
 }  // namespace
 
 void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
@@ -128,7 +188,23 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
         [&](const YAML::Node& n) { iwu.one_update_per_map_point_per_scan = n.as<bool>(); }},
        {"else_search_m", [&](const YAML::Node& n) { iwu.else_search_m = n.as<double>(); }},
        {"free_space_evidence",
-        [&](const YAML::Node& n) { iwu.free_space_evidence = n.as<bool>(); }}});
+        [&](const YAML::Node& n) { iwu.free_space_evidence = n.as<bool>(); }},
+       {"free_space_pixel_deg",
+        [&](const YAML::Node& n) { iwu.free_space.image.res_deg = n.as<float>(); }},
+       {"free_space_neighbourhood_px",
+        [&](const YAML::Node& n) { iwu.free_space.image.neighbourhood_px = n.as<int>(); }},
+       {"free_space_margin_m",
+        [&](const YAML::Node& n) { iwu.free_space.margin_m = n.as<float>(); }},
+       {"free_space_margin_per_m",
+        [&](const YAML::Node& n) { iwu.free_space.margin_per_m = n.as<float>(); }},
+       {"free_space_max_range_m",
+        [&](const YAML::Node& n) { iwu.free_space.max_range_m = n.as<float>(); }}});
+  if (!(iwu.free_space.image.res_deg > 0) || iwu.free_space.image.neighbourhood_px < 0 ||
+      iwu.free_space.margin_m < 0 || iwu.free_space.margin_per_m < 0 ||
+      !(iwu.free_space.max_range_m > 0))
+    throw io::InputError(file,
+                         "iwu.free_space_*: pixel and range must be > 0, margins and "
+                         "neighbourhood >= 0");
   auto& li = c.image.lifting;
   applySection(file, root, "lifting",
                {{"occlusion_mask", [&](const YAML::Node& n) { li.occlusion_mask = n.as<bool>(); }},
@@ -153,6 +229,7 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
                  [&](const YAML::Node& n) { c.image.compensate_ego_motion = n.as<bool>(); }}});
   if (li.neighbourhood_half_width_px < 0 || li.neighbourhood_half_height_px < 0)
     throw io::InputError(file, "lifting.neighbourhood_half_*_px must be >= 0");
+  applyOutputSections(file, root, c);
 }
 
 void loadSimConfig(const std::filesystem::path& file, sim::SimConfig& c) {

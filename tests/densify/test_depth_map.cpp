@@ -89,3 +89,31 @@ TEST(DepthMap, PointsBehindTheCameraOrOutsideTheImageAreIgnored) {
 }
 
 }  // namespace
+
+namespace unilips::densify {
+namespace {
+
+// A far wall with a sparse near foreground: background pixels within the window of a nearer
+// pixel are cleared, those farther away and the foreground stay.
+TEST(DepthMapCulling, WindowClearsBackgroundBetweenSparseForegroundPixels) {
+  cv::Mat depth(20, 30, CV_32FC1, cv::Scalar(50.0f));
+  depth.at<float>(10, 10) = 10.0f;  // a sparse foreground pixel
+  depth.at<float>(10, 14) = 10.0f;
+  depth.at<float>(3, 25) = 49.5f;  // background noise within the tolerance: stays
+  const std::size_t cleared = cullDepthImage(depth, 2, 1.0, 0.05);
+  // The background in the union of the 5x5 windows of the two foreground pixels: 5 x 9 - 2.
+  EXPECT_EQ(cleared, 43u);
+  EXPECT_EQ(depth.at<float>(10, 10), 10.0f);
+  EXPECT_EQ(depth.at<float>(10, 12), 0.0f);  // between the two: cleared
+  EXPECT_EQ(depth.at<float>(8, 8), 0.0f);    // window corner
+  EXPECT_EQ(depth.at<float>(7, 10), 50.0f);  // just outside the window
+  EXPECT_EQ(depth.at<float>(10, 17), 50.0f);
+  EXPECT_EQ(depth.at<float>(3, 26), 50.0f);  // 50 <= 49.5 + 1 + 0.05 * 50: kept
+  cv::Mat off = depth.clone();
+  EXPECT_EQ(cullDepthImage(off, 0, 1.0, 0.05), 0u);
+  cv::Mat wrong(2, 2, CV_16UC1);
+  EXPECT_THROW(cullDepthImage(wrong, 1, 1.0, 0.05), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace unilips::densify

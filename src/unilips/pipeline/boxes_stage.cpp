@@ -33,7 +33,7 @@ std::vector<boxes::MovingScan> movingScans(const std::vector<std::vector<Eigen::
       if (!moving[i][k]) continue;
       out[i].points_sensor.push_back(scans[i][k]);
       out[i].labels.push_back(i < labels.size() && k < labels[i].size() ? labels[i][k]
-                                                                    : core::label::kUnlabeled);
+                                                                        : core::label::kUnlabeled);
     }
   }
   return out;

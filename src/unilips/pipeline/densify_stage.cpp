@@ -36,8 +36,7 @@ std::vector<ObjectCloud> objectClouds(const std::vector<std::vector<Eigen::Vecto
   std::vector<ObjectCloud> out(tracks.size());
   tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
     for (const boxes::TrackState& s : tracks[t].states) {
-      if (!s.measured || s.frame < 0 || static_cast<std::size_t>(s.frame) >= scans.size())
-        continue;
+      if (!s.measured || s.frame < 0 || static_cast<std::size_t>(s.frame) >= scans.size()) continue;
       const auto f = static_cast<std::size_t>(s.frame);
       const Eigen::Isometry3f T_box_lidar = (boxPose(s.box).inverse() * poses[f]).cast<float>();
       const Eigen::Vector3f half = (s.box.size_lwh / 2.0).cast<float>() +
@@ -102,17 +101,13 @@ struct FrameProducts {
 
 }  // namespace
 
-DensifyStageResult runDensify(const io::Sequence& seq,
-                              const std::vector<std::vector<Eigen::Vector3f>>& scans,
-                              const std::vector<Eigen::Isometry3d>& poses,
-                              const std::vector<Eigen::Vector3f>& map_points,
-                              const std::vector<uint16_t>& map_labels,
-                              const std::vector<uint8_t>& in_refined,
-                              const std::vector<std::vector<uint16_t>>& labels,
-                              const std::vector<std::vector<uint8_t>>& moving,
-                              const std::vector<boxes::Track>& tracks,
-                              const DensifyStageConfig& config, const fs::path& out,
-                              const Progress& progress) {
+DensifyStageResult runDensify(
+    const io::Sequence& seq, const std::vector<std::vector<Eigen::Vector3f>>& scans,
+    const std::vector<Eigen::Isometry3d>& poses, const std::vector<Eigen::Vector3f>& map_points,
+    const std::vector<uint16_t>& map_labels, const std::vector<uint8_t>& in_refined,
+    const std::vector<std::vector<uint16_t>>& labels,
+    const std::vector<std::vector<uint8_t>>& moving, const std::vector<boxes::Track>& tracks,
+    const DensifyStageConfig& config, const fs::path& out, const Progress& progress) {
   DensifyStageResult r;
   if (!config.enabled) return r;
   r.ran = true;
@@ -140,10 +135,9 @@ DensifyStageResult runDensify(const io::Sequence& seq,
     const auto objects = config.tracked_objects
                              ? placedObjects(tracks, clouds, poses[i], static_cast<int>(i))
                              : std::vector<densify::PlacedObject>{};
-    const densify::DenseFrame d =
-        densify::densifyFrame(tiles, poses[i], scans[i], intensity,
-                              labels.size() > i ? labels[i] : std::vector<uint16_t>{}, objects,
-                              config.frame);
+    const densify::DenseFrame d = densify::densifyFrame(
+        tiles, poses[i], scans[i], intensity,
+        labels.size() > i ? labels[i] : std::vector<uint16_t>{}, objects, config.frame);
     p.dense_points = d.points.size();
     const std::string name = seq.frameName(i);
     if (config.write_scans) {
@@ -154,6 +148,8 @@ DensifyStageResult runDensify(const io::Sequence& seq,
     }
     for (std::size_t c = 0; c < cameras.size(); ++c) {
       cv::Mat depth = densify::projectDepth(visibleFrom(d.points, cameras[c], config), cameras[c]);
+      densify::cullDepthImage(depth, config.depth_window_half_px, config.frame.culling.base_m,
+                              config.frame.culling.alpha);
       io::writeDepthPng(out / "dense" / ("depth_" + cameras[c].name) / (name + ".png"), depth);
       const auto gt = seq.depth(c, i);
       if (!gt) continue;

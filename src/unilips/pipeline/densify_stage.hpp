@@ -29,6 +29,9 @@ struct DensifyStageConfig {
   // Ours: depth maps cull the dense points again about each camera centre (false: z-buffer of
   // the LiDAR-culled points only).
   bool cull_per_camera = true;
+  // Ours: and in image space over a sliding window of this half size (px, 0 = off), see
+  // densify::cullDepthImage.
+  int depth_window_half_px = 2;
   // A tracked object collects the scan's moving points inside its box grown by this, m.
   double object_margin_m = 0.2;
   std::vector<double> bin_edges_m = {0, 80, 150, 250};  // metrics range bins, m
@@ -39,24 +42,21 @@ struct DensifyStageResult {
   std::size_t dense_points = 0, raw_points = 0;  // over all frames
   bool has_depth_scores = false;
   std::vector<eval::DepthBinMetrics> dense_depth, raw_depth;  // per bin, per-image means
-  std::vector<double> density_ratio;                           // per bin, pooled over frames
-  double density_ratio_all = 0;                                // points within the last edge
-  double densify_s = 0;                                        // wall time, writing included
+  std::vector<double> density_ratio;                          // per bin, pooled over frames
+  double density_ratio_all = 0;                               // points within the last edge
+  double densify_s = 0;                                       // wall time, writing included
 };
 
 // scans: deskewed, sensor frame; poses: refined T'; map_points / map_labels / in_refined: M with
 // its labels and the IWU's keep flag; labels / moving: the fusion stage's per-point outputs;
 // tracks: the boxes stage's (world frame; may be empty). Files go under out (dense/...).
-DensifyStageResult runDensify(const io::Sequence& seq,
-                              const std::vector<std::vector<Eigen::Vector3f>>& scans,
-                              const std::vector<Eigen::Isometry3d>& poses,
-                              const std::vector<Eigen::Vector3f>& map_points,
-                              const std::vector<uint16_t>& map_labels,
-                              const std::vector<uint8_t>& in_refined,
-                              const std::vector<std::vector<uint16_t>>& labels,
-                              const std::vector<std::vector<uint8_t>>& moving,
-                              const std::vector<boxes::Track>& tracks,
-                              const DensifyStageConfig& config, const std::filesystem::path& out,
-                              const Progress& progress = {});
+DensifyStageResult runDensify(
+    const io::Sequence& seq, const std::vector<std::vector<Eigen::Vector3f>>& scans,
+    const std::vector<Eigen::Isometry3d>& poses, const std::vector<Eigen::Vector3f>& map_points,
+    const std::vector<uint16_t>& map_labels, const std::vector<uint8_t>& in_refined,
+    const std::vector<std::vector<uint16_t>>& labels,
+    const std::vector<std::vector<uint8_t>>& moving, const std::vector<boxes::Track>& tracks,
+    const DensifyStageConfig& config, const std::filesystem::path& out,
+    const Progress& progress = {});
 
 }  // namespace unilips::pipeline

@@ -42,6 +42,28 @@ std::string fusionYaml(const RunConfig& c) {
       ec.min_mask_pixels, ec.num_threads);
 }
 
+// The boxes: and densify: sections.
+std::string outputsYaml(const RunConfig& c) {
+  const auto& b = c.boxes;
+  const auto& d = c.densify;
+  const auto& cu = d.frame.culling;
+  const char* rules[] = {"none", "fixed", "adaptive", "zbuffer"};
+  return fmt::format(
+      "boxes:\n  enabled: {}\n  smooth: {}\n  window_scans: {}\n  voxel_m: {}\n"
+      "  min_cluster_size: {}\n  min_samples: {}\n  max_edge_m: {}\n  drop_static_clusters: {}\n"
+      "  gate_m: {}\n  min_hits: {}\n  max_misses: {}\n  knot_spacing_s: {}\n"
+      "densify:\n  enabled: {}\n  write_scans: {}\n  tracked_objects: {}\n"
+      "  cull_per_camera: {}\n  depth_window_half_px: {}\n  max_range_m: {}\n  culling_rule: {}\n  "
+      "azimuth_bin_deg: {}\n"
+      "  elevation_bin_deg: {}\n  alpha: {}\n  base_m: {}\n  fixed_threshold_m: {}\n",
+      b.enabled, b.smooth, b.detect.window_scans, b.detect.voxel_m,
+      b.detect.hdbscan.min_cluster_size, b.detect.hdbscan.min_samples, b.detect.hdbscan.max_edge_m,
+      b.detect.drop_static_clusters, b.tracker.gate_m, b.tracker.min_hits, b.tracker.max_misses,
+      b.smoothing.knot_spacing_s, d.enabled, d.write_scans, d.tracked_objects, d.cull_per_camera,
+      d.depth_window_half_px, d.frame.max_range_m, rules[static_cast<int>(cu.rule)],
+      cu.azimuth_bin_deg, cu.elevation_bin_deg, cu.alpha, cu.base_m, cu.fixed_threshold_m);
+}
+
 }  // namespace
 
 std::string runYaml(const std::filesystem::path& input, const RunConfig& config) {
@@ -53,7 +75,7 @@ std::string runYaml(const std::filesystem::path& input, const RunConfig& config)
       "odometry:\n  max_range_m: {}\n  min_range_m: {}\n  voxel_m: {}\n"
       "  ground_as_plane: {}\n  use_imu: {}\nmos:\n  window: {}\n"
       "  free_space_margin_m: {}\n  min_conflicts: {}\n"
-      "labels2d:\n  source: {}\n  folder: {}\n  table: {}\n"
+      "labels2d:\n  source: {}\n  folder: \"{}\"\n  table: \"{}\"\n"
       "lifting:\n  occlusion_mask: {}\n  visibility_rule: {}\n  visibility_margin_m: {}\n"
       "  neighbourhood_half_width_px: {}\n  neighbourhood_half_height_px: {}\n"
       "  visibility_margin_per_m: {}\n  min_depth_m: {}\n  compensate_ego_motion: {}\n{}",
@@ -63,7 +85,7 @@ std::string runYaml(const std::filesystem::path& input, const RunConfig& config)
       config.image.labels.table.string(), li.occlusion_mask,
       li.rule == image::VisibilityRule::kPaper ? "paper" : "surrounded", li.visibility_margin_m,
       li.neighbourhood_half_width_px, li.neighbourhood_half_height_px, li.visibility_margin_per_m,
-      li.min_depth_m, config.image.compensate_ego_motion, fusionYaml(config));
+      li.min_depth_m, config.image.compensate_ego_motion, fusionYaml(config) + outputsYaml(config));
 }
 
 }  // namespace unilips::pipeline

@@ -21,3 +21,14 @@ cv::Mat projectDepth(const std::vector<Eigen::Vector3f>& points_sensor, const co
                      double min_depth_m = 0.1);
 
 }  // namespace unilips::densify
+
+namespace unilips::densify {
+
+// Ours: the occlusion test of §3.4 again in image space, over a sliding window instead of fixed
+// bins: a pixel of depth d is cleared when some pixel within half_window_px (a (2h+1)^2 window)
+// is nearer than d - (base_m + alpha d). A sparse foreground leaves gaps between its pixels
+// through which a dense background shows; fixed bins let the background through wherever a bin
+// holds no foreground point. Returns the number of pixels cleared. depth: CV_32FC1, 0 = none.
+std::size_t cullDepthImage(cv::Mat& depth, int half_window_px, double base_m, double alpha);
+
+}  // namespace unilips::densify

@@ -59,3 +59,28 @@ TEST(OdometrySim, UrbanWithoutAndWithImu) {
   EXPECT_LE(imu.t_rel_pct, 1.0);
   EXPECT_LE(imu.ate_m, 0.5);
 }
+
+// A highway log that starts at 26 m/s (2.6 m per sweep, before any velocity model exists) with
+// the long-range LiDAR.
+TEST(OdometrySim, HighwayStartingAtSpeed) {
+  const fs::path dir = fs::temp_directory_path() / ("unilips_odo_hw_" + std::to_string(::getpid()));
+  sim::SimConfig c;
+  c.frames = 20;
+  c.camera = false;
+  c.lidar = "longrange";
+  c.world.scene = sim::SceneKind::kHighway;
+  c.world.seed = 1;
+  c.overwrite = true;
+  sim::simulate(c, dir);
+  const auto seq = io::openSequence(dir);
+  const auto est = pipeline::runOdometry(*seq, {});
+  const auto gt = io::readKittiPoses(dir / "gt/poses.txt");
+  eval::OdometryEvalConfig cfg;
+  cfg.lengths_m = {10, 20};
+  const auto e = eval::evaluateOdometry(est, gt, cfg);
+  std::printf("sim highway 20 frames: t_rel %.3f %% ATE %.3f m, path %.1f m\n", e.t_rel_pct,
+              e.ate_m, (gt.back().translation() - gt.front().translation()).norm());
+  EXPECT_LE(e.t_rel_pct, 1.0);  // 2 m initial threshold: 100 % (the ego seemed to stand still)
+  EXPECT_LE(e.ate_m, 0.3);
+  fs::remove_all(dir);
+}

@@ -19,7 +19,10 @@ struct OdometryConfig {
   double min_range_m = 3.0;    // points nearer are dropped (ego car, rack)
   double voxel_m = 1.0;        // map voxel; the registration source uses 1.5x, the map 0.5x
   std::size_t max_points_per_voxel = 20;
-  double initial_threshold_m = 2.0;  // correspondence threshold before any motion was seen
+  // Correspondence threshold before any motion was seen, m. A log may start at speed: on the
+  // highway (26 m/s, 2.6 m per sweep) 2 m lost the first sweep and, with it, the velocity model
+  // for good (t_rel 100 %); 5 m covers 50 m/s at 10 Hz.
+  double initial_threshold_m = 5.0;
   double min_motion_m = 0.1;         // model errors are collected only once the ego moved this far
   bool deskew = true;
   // Ground points (within ground_band_m of the road height found under the sensor) are

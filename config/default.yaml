@@ -103,6 +103,12 @@ iwu:                      # Iterative Weighted Update f_IWU (§3.3; src/unilips/
   free_space_margin_m: 0.3
   free_space_margin_per_m: 0.01
   free_space_max_range_m: 80
+  # free_space_test: image = the min-filtered range image above; rays = along the scan's own
+  # rays (src/unilips/fusion/ray_image.hpp): a ray passing within rho of the point and ending
+  # beyond it by margin + rho / tan(grazing). Rays: SA 98.85 / DA 93.62 on the 100-frame drive.
+  free_space_test: image
+  free_space_ray_rho_m: 0.1
+  free_space_ray_margin_m: 0.3
 
 boxes:                    # 3D boxes and tracks of moving objects (§3.4; src/unilips/outputs/boxes)
   enabled: true

@@ -198,7 +198,18 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
        {"free_space_margin_per_m",
         [&](const YAML::Node& n) { iwu.free_space.margin_per_m = n.as<float>(); }},
        {"free_space_max_range_m",
-        [&](const YAML::Node& n) { iwu.free_space.max_range_m = n.as<float>(); }}});
+        [&](const YAML::Node& n) { iwu.free_space.max_range_m = n.as<float>(); }},
+       {"free_space_test",
+        [&](const YAML::Node& n) {
+          const auto v = n.as<std::string>();
+          if (v != "image" && v != "rays")
+            throw std::invalid_argument("'" + v + "' is not image or rays");
+          iwu.free_space.along_rays = v == "rays";
+        }},
+       {"free_space_ray_rho_m",
+        [&](const YAML::Node& n) { iwu.free_space.rays.rho_m = n.as<float>(); }},
+       {"free_space_ray_margin_m",
+        [&](const YAML::Node& n) { iwu.free_space.rays.margin_m = n.as<float>(); }}});
   if (!(iwu.free_space.image.res_deg > 0) || iwu.free_space.image.neighbourhood_px < 0 ||
       iwu.free_space.margin_m < 0 || iwu.free_space.margin_per_m < 0 ||
       !(iwu.free_space.max_range_m > 0))

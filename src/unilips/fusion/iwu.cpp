@@ -108,7 +108,9 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
   if (config_.free_space_evidence && !scan.empty()) {
     // Free space: P <- alpha P for map points this scan saw through and did not update.
     const FreeSpaceEvidenceConfig& f = config_.free_space;
-    const SphericalImage image(scan, f.image);
+    const SphericalImage image =
+        f.along_rays ? SphericalImage({}, f.image) : SphericalImage(scan, f.image);
+    const RayImage rays = f.along_rays ? RayImage(scan, f.rays) : RayImage({}, f.rays);
     const Eigen::Isometry3f T_sw = T_world_scan.inverse().cast<float>();
     const float lo2 = f.min_range_m * f.min_range_m, hi2 = f.max_range_m * f.max_range_m;
     const auto alpha = static_cast<float>(config_.alpha);
@@ -122,7 +124,9 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
                             const float d2 = p.squaredNorm();
                             if (d2 < lo2 || d2 > hi2) continue;
                             const float d = std::sqrt(d2);
-                            if (image.minRangeAt(p) > d + f.margin_m + f.margin_per_m * d) {
+                            if (f.along_rays
+                                    ? rays.seenThrough(p)
+                                    : image.minRangeAt(p) > d + f.margin_m + f.margin_per_m * d) {
                               p_[i] *= alpha;
                               seen[i] = 1;
                             }

@@ -39,6 +39,7 @@
 
 #include "unilips/fusion/accumulation.hpp"
 #include "unilips/fusion/map_index.hpp"
+#include "unilips/fusion/ray_image.hpp"
 #include "unilips/fusion/spherical_image.hpp"
 
 namespace unilips::fusion {
@@ -51,6 +52,9 @@ struct FreeSpaceEvidenceConfig {
   float margin_per_m = 0.01f;
   float min_range_m = 1.0f;   // map points nearer than this to the sensor are not tested, m
   float max_range_m = 80.0f;  // nor farther (sparse rays, grazing ground), m
+  // ours: test along the scan's own rays (ray_image.hpp) instead of the min-filtered image.
+  bool along_rays = false;
+  RayImageConfig rays;
 };
 
 struct IwuConfig {

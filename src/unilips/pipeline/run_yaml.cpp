@@ -24,6 +24,7 @@ std::string fusionYaml(const RunConfig& c) {
       "  one_update_per_map_point_per_scan: {}\n  else_search_m: {}\n"
       "  free_space_evidence: {}\n  free_space_pixel_deg: {}\n  free_space_neighbourhood_px: {}\n"
       "  free_space_margin_m: {}\n  free_space_margin_per_m: {}\n  free_space_max_range_m: {}\n"
+      "  free_space_test: {}\n  free_space_ray_rho_m: {}\n  free_space_ray_margin_m: {}\n"
       "fseg:\n  mask_generator: \"{}\"\n  closed_set:{}\n"
       "  captioner: \"{}\"\n  image_text_scorer: \"{}\"\n  text_embeddings: \"{}\"\n"
       "  pixel_scorer: \"{}\"\n  pixel_text_embeddings: \"{}\"\n  vocabulary: \"{}\"\n"
@@ -34,7 +35,9 @@ std::string fusionYaml(const RunConfig& c) {
       f.moving.min_neighbours, w.alpha, w.tau_s, w.r_max_m, w.correspondence_m, w.initial_p,
       w.c_unlabelled, w.one_update_per_map_point_per_scan, w.else_search_m, w.free_space_evidence,
       w.free_space.image.res_deg, w.free_space.image.neighbourhood_px, w.free_space.margin_m,
-      w.free_space.margin_per_m, w.free_space.max_range_m, e.mask_generator.string(),
+      w.free_space.margin_per_m, w.free_space.max_range_m,
+      w.free_space.along_rays ? "rays" : "image", w.free_space.rays.rho_m,
+      w.free_space.rays.margin_m, e.mask_generator.string(),
       closed_set.empty() ? std::string(" []") : closed_set, e.captioner.string(),
       e.image_text_scorer.string(), e.text_embeddings.string(), e.pixel_scorer.string(),
       e.pixel_text_embeddings.string(), e.vocabulary.string(), ec.top_k, ec.tight_crop_scale,

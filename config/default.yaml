@@ -113,6 +113,7 @@ iwu:                      # Iterative Weighted Update f_IWU (§3.3; src/unilips/
 boxes:                    # 3D boxes and tracks of moving objects (§3.4; src/unilips/outputs/boxes)
   enabled: true
   smooth: true            # the paper's spline fit of x/y and cos/sin(yaw); false = tracker boxes
+  capture_time: true      # ours: detections moved from the beam's time to the frame time first
   window_scans: 3         # paper: moving points of 3 consecutive scans, aligned with T'
   voxel_m: 0.3            # ours: downsampling before HDBSCAN
   min_cluster_size: 10    # HDBSCAN (ours)

@@ -49,6 +49,7 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
       file, root, "boxes",
       {{"enabled", [&](const YAML::Node& n) { b.enabled = n.as<bool>(); }},
        {"smooth", [&](const YAML::Node& n) { b.smooth = n.as<bool>(); }},
+       {"capture_time", [&](const YAML::Node& n) { b.capture_time = n.as<bool>(); }},
        {"window_scans", [&](const YAML::Node& n) { b.detect.window_scans = n.as<int>(); }},
        {"voxel_m", [&](const YAML::Node& n) { b.detect.voxel_m = n.as<double>(); }},
        {"min_cluster_size",

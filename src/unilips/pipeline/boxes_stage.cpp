@@ -61,6 +61,29 @@ void score(const io::Sequence& seq, const std::vector<std::vector<core::Box3>>& 
   paper = eval::evaluateDetection(frames, paper_config);
 }
 
+// A spinning LiDAR sees an object when its beam sweeps past, not at the frame time: the sweep
+// starts facing backwards and turns clockwise seen from above (io::sweepPointTimes), so an object
+// at azimuth phi is captured -phi / (2 pi) of a sweep after the frame time (mid-sweep). Deskewing
+// removes the ego's motion, not the object's: each matched detection is moved to the frame time
+// with its track's velocity before the splines are fitted (not below min_speed_mps, where the
+// shift is smaller than the velocity's own error).
+std::vector<boxes::Track> toFrameTime(const io::Sequence& seq,
+                                      const std::vector<Eigen::Isometry3d>& poses,
+                                      std::vector<boxes::Track> tracks, double min_speed_mps) {
+  constexpr double kPi = 3.14159265358979323846;
+  for (boxes::Track& t : tracks)
+    for (boxes::TrackState& s : t.states) {
+      if (!s.detection || s.box.velocity_xy.norm() < min_speed_mps) continue;
+      const auto f = static_cast<std::size_t>(s.frame);
+      const auto sweep = seq.sweepTimes(f);
+      const double period = sweep ? sweep->second - sweep->first : 0.1;
+      const Eigen::Vector3d c = poses[f].inverse() * s.detection->centre;
+      const double dt = -std::atan2(c.y(), c.x()) / (2 * kPi) * period;
+      s.detection->centre.head<2>() -= s.box.velocity_xy * dt;
+    }
+  return tracks;
+}
+
 }  // namespace
 
 std::vector<core::Box3> toLidarFrame(const std::vector<core::Box3>& boxes_world,
@@ -108,9 +131,11 @@ BoxesStageResult runBoxes(const io::Sequence& seq,
   t0 = Clock::now();
   std::vector<double> times(n);
   for (std::size_t i = 0; i < n; ++i) times[i] = seq.frameTime(i);
-  const std::vector<boxes::Track> tracked = boxes::trackBoxes(detections, times, config.tracker);
+  std::vector<boxes::Track> tracked = boxes::trackBoxes(detections, times, config.tracker);
   r.track_s = secondsSince(t0);
 
+  if (config.capture_time)
+    tracked = toFrameTime(seq, poses, tracked, config.capture_time_min_speed_mps);
   t0 = Clock::now();
   r.tracks = config.smooth ? boxes::smoothTracks(tracked, config.smoothing) : tracked;
   r.smooth_s = secondsSince(t0);

@@ -25,6 +25,13 @@ namespace unilips::pipeline {
 struct BoxesStageConfig {
   bool enabled = true;
   bool smooth = true;  // ablation off: the tracker's boxes are the output (no spline)
+  // Ours: detections moved from the time the beam swept past them to the frame time with the
+  // track's velocity before the splines (a spinning LiDAR sees the back of the scene up to half
+  // a sweep from the frame time: 1.5 m at 30 m/s).
+  bool capture_time = true;
+  // ... for tracks at least this fast, m/s (walkers: the shift is below their velocity error;
+  // on the urban drive the correction for all tracks cost 0.02 m ATE).
+  double capture_time_min_speed_mps = 3.0;
   boxes::DetectConfig detect;
   boxes::TrackerConfig tracker;
   boxes::SmoothingConfig smoothing;

@@ -129,7 +129,9 @@ DensifyStageResult runDensify(
   eval::DensityAccumulator density(config.bin_edges_m);
   const std::size_t n = scans.size();
   const auto frame = [&](std::size_t i, FrameProducts& p) {
-    const core::PointCloud raw = seq.scan(i);
+    // A frame the LiDAR branch skipped (empty or unreadable scan) has no raw points: its dense
+    // frame is the map and the tracked objects at its pose.
+    const core::PointCloud raw = scans[i].empty() ? core::PointCloud{} : seq.scan(i);
     const std::vector<float>& intensity =
         raw.intensity.size() == scans[i].size() ? raw.intensity : std::vector<float>{};
     const auto objects = config.tracked_objects

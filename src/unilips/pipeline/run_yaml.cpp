@@ -52,14 +52,14 @@ std::string outputsYaml(const RunConfig& c) {
   const auto& cu = d.frame.culling;
   const char* rules[] = {"none", "fixed", "adaptive", "zbuffer"};
   return fmt::format(
-      "boxes:\n  enabled: {}\n  smooth: {}\n  window_scans: {}\n  voxel_m: {}\n"
+      "boxes:\n  enabled: {}\n  smooth: {}\n  capture_time: {}\n  window_scans: {}\n  voxel_m: {}\n"
       "  min_cluster_size: {}\n  min_samples: {}\n  max_edge_m: {}\n  drop_static_clusters: {}\n"
       "  gate_m: {}\n  min_hits: {}\n  max_misses: {}\n  knot_spacing_s: {}\n"
       "densify:\n  enabled: {}\n  write_scans: {}\n  tracked_objects: {}\n"
       "  cull_per_camera: {}\n  depth_window_half_px: {}\n  max_range_m: {}\n  culling_rule: {}\n  "
       "azimuth_bin_deg: {}\n"
       "  elevation_bin_deg: {}\n  alpha: {}\n  base_m: {}\n  fixed_threshold_m: {}\n",
-      b.enabled, b.smooth, b.detect.window_scans, b.detect.voxel_m,
+      b.enabled, b.smooth, b.capture_time, b.detect.window_scans, b.detect.voxel_m,
       b.detect.hdbscan.min_cluster_size, b.detect.hdbscan.min_samples, b.detect.hdbscan.max_edge_m,
       b.detect.drop_static_clusters, b.tracker.gate_m, b.tracker.min_hits, b.tracker.max_misses,
       b.smoothing.knot_spacing_s, d.enabled, d.write_scans, d.tracked_objects, d.cull_per_camera,

@@ -115,3 +115,30 @@ TEST_F(OutputStages, DenseFilesHoldTheRawScanAndMore) {
   EXPECT_GT(cv::countNonZero(depth), depth.total() / 20);
   EXPECT_FALSE(fs::exists(base_ / "none/dense/velodyne"));  // write_scans: false
 }
+
+// Highway traffic at 25-35 m/s with the long-range LiDAR: boxes are scored, and moving the
+// detections from the beam's capture time to the frame time is what keeps ATE low.
+TEST(OutputStagesHighway, DetectionsMovedToTheFrameTime) {
+  const fs::path base =
+      fs::temp_directory_path() / ("unilips_outputs_hw_" + std::to_string(::getpid()));
+  sim::SimConfig c;
+  c.frames = 24;
+  c.camera = false;
+  c.lidar = "longrange";
+  c.world.scene = sim::SceneKind::kHighway;
+  c.overwrite = true;
+  sim::simulate(c, base / "drive");
+  pipeline::RunConfig config;
+  config.densify.enabled = false;
+  pipeline::runPipeline(base / "drive", base / "on", config);
+  config.boxes.capture_time = false;
+  pipeline::runPipeline(base / "drive", base / "off", config);
+  const auto on = readJson(base / "on/metrics.json"), off = readJson(base / "off/metrics.json");
+  std::printf("highway boxes: mAP %.2f ATE %.3f (at capture time: mAP %.2f ATE %.3f)\n",
+              on["boxes.map"].get<double>(), on["boxes.ate_m"].get<double>(),
+              off["boxes.map"].get<double>(), off["boxes.ate_m"].get<double>());
+  EXPECT_LT(on["boxes.ate_m"].get<double>(), 0.8 * off["boxes.ate_m"].get<double>());
+  EXPECT_GT(on["boxes.map"].get<double>(), off["boxes.map"].get<double>());
+  EXPECT_LE(on["odometry.t_rel_pct"].get<double>(), 1.0);
+  fs::remove_all(base);
+}

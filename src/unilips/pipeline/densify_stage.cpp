@@ -81,14 +81,31 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
                                          const core::Camera& camera,
                                          const DensifyStageConfig& config) {
   if (!config.cull_per_camera) return points_lidar;
+  // Only the points in the image (a 10 % margin) can reach the depth map or hide one that does.
   const Eigen::Isometry3f T = camera.T_cam_lidar.cast<float>();
-  std::vector<Eigen::Vector3f> in_camera(points_lidar.size());
-  for (std::size_t k = 0; k < points_lidar.size(); ++k) in_camera[k] = T * points_lidar[k];
+  const Eigen::Matrix<float, 3, 4> P = camera.P.cast<float>();
+  const float mu = 0.1f * static_cast<float>(camera.width),
+              mv = 0.1f * static_cast<float>(camera.height);
+  std::vector<Eigen::Vector3f> in_camera;
+  std::vector<std::size_t> index;
+  in_camera.reserve(points_lidar.size() / 3);
+  index.reserve(points_lidar.size() / 3);
+  for (std::size_t k = 0; k < points_lidar.size(); ++k) {
+    const Eigen::Vector3f q = T * points_lidar[k];
+    if (!(q.z() > 0.1f)) continue;
+    const Eigen::Vector3f h = P * q.homogeneous();
+    const float u = h.x() / h.z(), v = h.y() / h.z();
+    if (u < -mu || v < -mv || u > static_cast<float>(camera.width) + mu ||
+        v > static_cast<float>(camera.height) + mv)
+      continue;
+    in_camera.push_back(q);
+    index.push_back(k);
+  }
   const std::vector<uint8_t> visible = densify::visibleMask(in_camera, config.frame.culling);
   std::vector<Eigen::Vector3f> out;
-  out.reserve(points_lidar.size());
-  for (std::size_t k = 0; k < points_lidar.size(); ++k)
-    if (visible[k]) out.push_back(points_lidar[k]);
+  out.reserve(in_camera.size());
+  for (std::size_t j = 0; j < in_camera.size(); ++j)
+    if (visible[j]) out.push_back(points_lidar[index[j]]);
   return out;
 }
 

@@ -82,6 +82,8 @@ fusion:                   # label accumulation, propagation and outputs (§3.3, 
                                   # (0.30 m lets the road explain the vehicles' lowest 0.3 m)
   moving_neighbour_radius_m: 1.0  # ... and at least moving_min_neighbours other candidates
   moving_min_neighbours: 2        # within this radius (paper: 2 within 1 m)
+  drop_movable_max_observations: 2  # ours: movable-labelled map points seen by at most this
+                                    # many scans leave M_refined (0 = off; DA +1.4 on the drive)
 
 iwu:                      # Iterative Weighted Update f_IWU (§3.3; src/unilips/fusion/iwu.hpp)
   alpha: 0.7              # paper

@@ -169,7 +169,9 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
        {"moving_neighbour_radius_m",
         [&](const YAML::Node& n) { fu.moving.neighbour_radius_m = n.as<double>(); }},
        {"moving_min_neighbours",
-        [&](const YAML::Node& n) { fu.moving.min_neighbours = n.as<int>(); }}});
+        [&](const YAML::Node& n) { fu.moving.min_neighbours = n.as<int>(); }},
+       {"drop_movable_max_observations",
+        [&](const YAML::Node& n) { fu.drop_movable_max_observations = n.as<std::size_t>(); }}});
   for (const double r :
        {fu.accumulation.max_correspondence_m, fu.propagation.radius_m,
         fu.semantics.correspondence_m, fu.moving.no_correspondence_m, fu.moving.neighbour_radius_m})

@@ -106,3 +106,23 @@ TEST(Iwu, UpdatesPerMapPointOrPerScanPoint) {
   EXPECT_EQ(a.lastScan().in, 1u);
   EXPECT_EQ(b.lastScan().in + b.lastScan().out, 3u);
 }
+
+namespace unilips::fusion {
+namespace {
+
+TEST(DropShortLivedMovable, OnlyMovableStaticPointsSeenByFewScans) {
+  const std::vector<uint16_t> labels = {10, 10, 30, 50, 40, 252, 0};  // car, car, person, ...
+  const std::vector<std::size_t> seen = {1, 9, 2, 1, 1, 2, 1};
+  std::vector<uint8_t> is_static = {1, 1, 1, 1, 1, 1, 1};
+  EXPECT_EQ(dropShortLivedMovable(labels, seen, 2, is_static), 3u);
+  EXPECT_EQ(is_static, (std::vector<uint8_t>{0, 1, 0, 1, 1, 0, 1}));  // building, road, 0 stay
+  std::vector<uint8_t> off = {1, 1, 1, 1, 1, 1, 1};
+  EXPECT_EQ(dropShortLivedMovable(labels, seen, 0, off), 0u);
+  std::vector<uint8_t> already = {0, 1, 1, 1, 1, 1, 1};
+  EXPECT_EQ(dropShortLivedMovable(labels, seen, 2, already), 2u);  // counts only new drops
+  std::vector<uint8_t> wrong(3, 1);
+  EXPECT_THROW(dropShortLivedMovable(labels, seen, 2, wrong), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace unilips::fusion

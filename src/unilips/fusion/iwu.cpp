@@ -8,6 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "unilips/core/labels.hpp"
+
 namespace unilips::fusion {
 namespace {
 
@@ -143,6 +145,25 @@ std::vector<uint8_t> StaticProbability::isStatic() const {
   const auto tau = static_cast<float>(config_.tau_s);
   for (std::size_t i = 0; i < p_.size(); ++i) out[i] = p_[i] >= tau;
   return out;
+}
+
+}  // namespace unilips::fusion
+
+namespace unilips::fusion {
+
+std::size_t dropShortLivedMovable(const std::vector<uint16_t>& labels,
+                                  const std::vector<std::size_t>& observations,
+                                  std::size_t max_observations, std::vector<uint8_t>& is_static) {
+  if (labels.size() != is_static.size() || observations.size() != is_static.size())
+    throw std::invalid_argument("dropShortLivedMovable: labels, observations and flags differ");
+  if (max_observations == 0) return 0;
+  std::size_t dropped = 0;
+  for (std::size_t m = 0; m < is_static.size(); ++m)
+    if (is_static[m] && core::isMovable(labels[m]) && observations[m] <= max_observations) {
+      is_static[m] = 0;
+      ++dropped;
+    }
+  return dropped;
 }
 
 }  // namespace unilips::fusion

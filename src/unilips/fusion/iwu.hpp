@@ -108,3 +108,17 @@ class StaticProbability {
 double confidenceOf(const LabelCounts& counts, double unlabelled);
 
 }  // namespace unilips::fusion
+
+namespace unilips::fusion {
+
+// Ours, after f_IWU: a map point labelled with a movable class (core::isMovable) that at most
+// max_observations scans observed leaves M_refined (is_static[m] = 0). A mover f_mos missed
+// leaves such points where it passed -- seen by the few scans it was there for, and by no later
+// one if it was then hidden (pedestrians behind parked cars) -- while a parked car is seen by
+// every scan that passes it. 0 = off. Returns the number of points dropped. Throws
+// std::invalid_argument on mismatched sizes.
+std::size_t dropShortLivedMovable(const std::vector<uint16_t>& labels,
+                                  const std::vector<std::size_t>& observations,
+                                  std::size_t max_observations, std::vector<uint8_t>& is_static);
+
+}  // namespace unilips::fusion

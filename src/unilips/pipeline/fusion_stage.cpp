@@ -62,6 +62,11 @@ FusionStageResult runFusion(const io::Sequence& seq,
   if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
   r.static_probability = iwu.probability();
   r.in_refined = iwu.isStatic();
+  std::vector<std::size_t> observations(map.points.size());
+  for (std::size_t m = 0; m < observations.size(); ++m)
+    observations[m] = m < map.observed_by.size() ? map.observed_by[m].size() : 0;
+  fusion::dropShortLivedMovable(r.map_labels, observations, config.drop_movable_max_observations,
+                                r.in_refined);
   std::vector<Eigen::Vector3f> refined_points;
   std::vector<uint16_t> refined_labels;
   for (std::size_t m = 0; m < map.points.size(); ++m)

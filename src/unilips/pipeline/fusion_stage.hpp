@@ -31,6 +31,10 @@ namespace unilips::pipeline {
 struct FusionStageConfig {
   bool accumulate = true;  // ablation off: each scan keeps its own lifted labels (no map)
   bool propagate = true;   // ablation off: map labels are the accumulated arg-max only
+  // Ours: movable-labelled map points seen by at most this many scans leave M_refined
+  // (fusion::dropShortLivedMovable; 0 = off). 100-frame drive: DA 91.94 -> 93.30, SA 99.87 ->
+  // 99.79, parked kept 99.75 %, MOS IoU 88.14 -> 88.90.
+  std::size_t drop_movable_max_observations = 2;
   fusion::AccumulationConfig accumulation;
   fusion::PropagationConfig propagation;
   fusion::IwuConfig iwu;

@@ -122,6 +122,9 @@ boxes:                    # 3D boxes and tracks of moving objects (§3.4; src/un
   min_samples: 5          # HDBSCAN core distance: k-th neighbour, the point itself counted
   max_edge_m: 1.0         # ours: MST edges longer than this are not built (objects > 1 m apart)
   drop_static_clusters: true  # ours: clusters labelled mostly non-movable make no box
+  far_range_m: 100        # ours: beyond this, clusters from a second pass with smaller clusters
+  far_min_cluster_size: 5 # (a far object returns a few dozen points; 0 m = off)
+  far_min_samples: 3
   gate_m: 2.0             # tracker association gate on bird's-eye centre distance (+0.1 s x speed)
   min_hits: 3             # a track is confirmed after this many matched frames
   max_misses: 5           # ... and ends after more unmatched frames than this

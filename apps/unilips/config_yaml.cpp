@@ -58,6 +58,10 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
        {"max_edge_m", [&](const YAML::Node& n) { b.detect.hdbscan.max_edge_m = n.as<double>(); }},
        {"drop_static_clusters",
         [&](const YAML::Node& n) { b.detect.drop_static_clusters = n.as<bool>(); }},
+       {"far_range_m", [&](const YAML::Node& n) { b.detect.far_range_m = n.as<double>(); }},
+       {"far_min_cluster_size",
+        [&](const YAML::Node& n) { b.detect.far_min_cluster_size = n.as<int>(); }},
+       {"far_min_samples", [&](const YAML::Node& n) { b.detect.far_min_samples = n.as<int>(); }},
        {"gate_m", [&](const YAML::Node& n) { b.tracker.gate_m = n.as<double>(); }},
        {"min_hits", [&](const YAML::Node& n) { b.tracker.min_hits = n.as<int>(); }},
        {"max_misses", [&](const YAML::Node& n) { b.tracker.max_misses = n.as<int>(); }},
@@ -65,8 +69,10 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
         [&](const YAML::Node& n) { b.smoothing.knot_spacing_s = n.as<double>(); }}});
   if (b.detect.window_scans < 1 || b.detect.window_scans % 2 == 0 || !(b.detect.voxel_m > 0) ||
       b.detect.hdbscan.min_cluster_size < 2 || b.detect.hdbscan.min_samples < 1 ||
-      !(b.detect.hdbscan.max_edge_m > 0) || !(b.tracker.gate_m > 0) || b.tracker.min_hits < 1 ||
-      b.tracker.max_misses < 0 || !(b.smoothing.knot_spacing_s > 0))
+      b.detect.far_range_m < 0 || b.detect.far_min_cluster_size < 2 ||
+      b.detect.far_min_samples < 1 || !(b.detect.hdbscan.max_edge_m > 0) ||
+      !(b.tracker.gate_m > 0) || b.tracker.min_hits < 1 || b.tracker.max_misses < 0 ||
+      !(b.smoothing.knot_spacing_s > 0))
     throw io::InputError(file,
                          "boxes: window_scans must be odd >= 1, min_cluster_size >= 2, "
                          "min_samples and min_hits >= 1, max_misses >= 0, distances > 0");

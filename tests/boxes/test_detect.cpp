@@ -245,4 +245,26 @@ TEST(DetectBoxes, UnlabelledClustersAreClassedByTheirSize) {
   EXPECT_LT((car->centre - truthIn(kCar, 1)).head<2>().norm(), 0.2);
 }
 
+// An object far away returns a few points per scan: only the far pass (smaller clusters)
+// boxes it.
+TEST(DetectBoxes, FarObjectsFromTheSecondPass) {
+  std::vector<MovingScan> scans(3);
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j) {
+      scans[k].points_sensor.emplace_back(150.f + 0.5f * j, 0.4f * k, 0.3f * j);
+      scans[k].labels.push_back(lbl::kMovingCar);
+    }
+  const auto boxes = detectBoxes(scans, 1);
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_NEAR(boxes[0].centre.x(), 151.0, 2.0);  // grown to the car's size away from the sensor
+  EXPECT_EQ(boxes[0].label, lbl::kCar);
+  DetectConfig near_only;
+  near_only.far_range_m = 0;
+  EXPECT_TRUE(detectBoxes(scans, 1, near_only).empty());
+  // The same points at 50 m: the far pass does not apply.
+  for (auto& scan : scans)
+    for (auto& p : scan.points_sensor) p.x() -= 100.f;
+  EXPECT_TRUE(detectBoxes(scans, 1).empty());
+}
+
 }  // namespace unilips::boxes

@@ -132,20 +132,50 @@ std::vector<core::Box3> detectBoxes(const std::vector<MovingScan>& scans, std::s
   std::vector<Eigen::Vector3f> voxel_points(voxels.kept.size());
   for (std::size_t i = 0; i < voxels.kept.size(); ++i)
     voxel_points[i] = window.points[voxels.kept[i]];
-  const std::vector<int> voxel_cluster = hdbscan(voxel_points, config.hdbscan);
-
-  const int num_clusters =
-      voxel_cluster.empty() ? 0 : 1 + *std::max_element(voxel_cluster.begin(), voxel_cluster.end());
-  std::vector<Cluster> clusters(static_cast<std::size_t>(std::max(0, num_clusters)));
-  for (std::size_t i = 0; i < window.points.size(); ++i) {
-    const int c = voxel_cluster[voxels.voxel_of[i]];
-    if (c < 0) continue;
-    Cluster& cl = clusters[static_cast<std::size_t>(c)];
-    cl.all.push_back(window.points[i]);
-    if (window.from_centre[i]) cl.centre.push_back(window.points[i]);
-    const uint16_t v = votingClass(window.labels[i]);
-    if (v > 0 && v < cl.votes.size()) ++cl.votes[v];
-    if (v == 0 && window.labels[i] != core::label::kUnlabeled) ++cl.static_votes;
+  // Clusters over all voxels, and with the far settings over the voxels beyond far_range_m
+  // (less a 5 m overlap); a cluster is kept from the pass its centroid's range belongs to.
+  std::vector<std::vector<int>> passes = {hdbscan(voxel_points, config.hdbscan)};
+  std::vector<int> far_voxel;  // indices into voxel_points of the far pass
+  const bool far = config.far_range_m > 0;
+  if (far) {
+    std::vector<Eigen::Vector3f> far_points;
+    for (std::size_t v = 0; v < voxel_points.size(); ++v)
+      if (voxel_points[v].head<2>().norm() >= config.far_range_m - 5.0) {
+        far_points.push_back(voxel_points[v]);
+        far_voxel.push_back(static_cast<int>(v));
+      }
+    HdbscanConfig h = config.hdbscan;
+    h.min_cluster_size = config.far_min_cluster_size;
+    h.min_samples = config.far_min_samples;
+    const std::vector<int> far_labels = hdbscan(far_points, h);
+    std::vector<int> per_voxel(voxel_points.size(), -1);
+    for (std::size_t k = 0; k < far_voxel.size(); ++k) per_voxel[far_voxel[k]] = far_labels[k];
+    passes.push_back(std::move(per_voxel));
+  }
+  std::vector<Cluster> clusters;
+  for (std::size_t pass = 0; pass < passes.size(); ++pass) {
+    const std::vector<int>& voxel_cluster = passes[pass];
+    const int num_clusters =
+        voxel_cluster.empty() ? 0
+                              : 1 + *std::max_element(voxel_cluster.begin(), voxel_cluster.end());
+    std::vector<Cluster> found(static_cast<std::size_t>(std::max(0, num_clusters)));
+    for (std::size_t i = 0; i < window.points.size(); ++i) {
+      const int c = voxel_cluster[voxels.voxel_of[i]];
+      if (c < 0) continue;
+      Cluster& cl = found[static_cast<std::size_t>(c)];
+      cl.all.push_back(window.points[i]);
+      if (window.from_centre[i]) cl.centre.push_back(window.points[i]);
+      const uint16_t v = votingClass(window.labels[i]);
+      if (v > 0 && v < cl.votes.size()) ++cl.votes[v];
+      if (v == 0 && window.labels[i] != core::label::kUnlabeled) ++cl.static_votes;
+    }
+    for (Cluster& cl : found) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : cl.all) mean += p.cast<double>();
+      const double range = cl.all.empty() ? 0 : (mean / cl.all.size()).head<2>().norm();
+      const bool far_cluster = far && range >= config.far_range_m;
+      if (far_cluster == (pass == 1)) clusters.push_back(std::move(cl));
+    }
   }
 
   std::vector<core::Box3> boxes;

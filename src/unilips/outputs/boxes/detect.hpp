@@ -65,6 +65,12 @@ struct DetectConfig {
   // Ours: a cluster most of whose labelled points carry a class that does not move (road,
   // building, vegetation...) is a false moving candidate and makes no box.
   bool drop_static_clusters = true;
+  // Ours: beyond far_range_m (bird's-eye range of the cluster's centroid, m; 0 = off) clusters
+  // come from a second HDBSCAN pass with smaller clusters: an object there returns a few dozen
+  // points, below min_cluster_size after the voxel downsampling.
+  double far_range_m = 100;
+  int far_min_cluster_size = 5;
+  int far_min_samples = 3;
 };
 
 // Boxes at scan `centre` of `scans` (the window is the scans within window_scans / 2 of it,

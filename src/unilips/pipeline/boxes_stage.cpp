@@ -39,22 +39,27 @@ std::vector<boxes::MovingScan> movingScans(const std::vector<std::vector<Eigen::
   return out;
 }
 
-// Scores per-frame LiDAR-frame boxes against the moving ground-truth boxes.
-void score(const io::Sequence& seq, const std::vector<std::vector<core::Box3>>& pred,
-           const eval::DetectionEvalConfig& config, eval::DetectionMetrics& standard,
-           eval::DetectionMetrics& paper, bool& has_scores) {
-  std::vector<eval::DetectionFrame> frames;
-  for (std::size_t i = 0; i < pred.size(); ++i) {
+// The moving ground-truth boxes of every frame that has ground truth (frame index, boxes).
+std::vector<std::pair<std::size_t, std::vector<core::Box3>>> movingTruth(const io::Sequence& seq) {
+  std::vector<std::pair<std::size_t, std::vector<core::Box3>>> out;
+  for (std::size_t i = 0; i < seq.numFrames(); ++i) {
     const auto gt = seq.boxes(i);
     if (!gt) continue;
-    eval::DetectionFrame f;
+    std::vector<core::Box3> moving;
     for (const core::Box3& b : *gt)
-      if (b.moving) f.gt.push_back(b);
-    f.pred = pred[i];
-    frames.push_back(std::move(f));
+      if (b.moving) moving.push_back(b);
+    out.emplace_back(i, std::move(moving));
   }
-  has_scores = !frames.empty();
-  if (!has_scores) return;
+  return out;
+}
+
+// Scores per-frame LiDAR-frame boxes against the moving ground-truth boxes (not empty).
+void score(const std::vector<std::pair<std::size_t, std::vector<core::Box3>>>& truth,
+           const std::vector<std::vector<core::Box3>>& pred,
+           const eval::DetectionEvalConfig& config, eval::DetectionMetrics& standard,
+           eval::DetectionMetrics& paper) {
+  std::vector<eval::DetectionFrame> frames;
+  for (const auto& [i, gt] : truth) frames.push_back({gt, pred[i]});
   standard = eval::evaluateDetection(frames, config);
   eval::DetectionEvalConfig paper_config = eval::paperSingleThresholdConfig();
   paper_config.classes = config.classes;
@@ -143,13 +148,14 @@ BoxesStageResult runBoxes(const io::Sequence& seq,
   r.boxes_lidar.resize(n);
   for (std::size_t i = 0; i < n; ++i) r.boxes_lidar[i] = toLidarFrame(r.boxes_world[i], poses[i]);
 
-  score(seq, r.boxes_lidar, config.eval, r.metrics, r.metrics_6m, r.has_scores);
+  const auto truth = movingTruth(seq);
+  r.has_scores = !truth.empty();
   if (r.has_scores) {
+    score(truth, r.boxes_lidar, config.eval, r.metrics, r.metrics_6m);
     const auto raw_world = boxes::boxesPerFrame(tracked, n);
     std::vector<std::vector<core::Box3>> raw(n);
     for (std::size_t i = 0; i < n; ++i) raw[i] = toLidarFrame(raw_world[i], poses[i]);
-    bool unused = false;
-    score(seq, raw, config.eval, r.metrics_unsmoothed, r.metrics_unsmoothed_6m, unused);
+    score(truth, raw, config.eval, r.metrics_unsmoothed, r.metrics_unsmoothed_6m);
   }
   return r;
 }

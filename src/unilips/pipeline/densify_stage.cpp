@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "unilips/core/se3.hpp"
 #include "unilips/io/image_png.hpp"
 #include "unilips/io/kitti_bin.hpp"
 #include "unilips/outputs/densify/depth_map.hpp"
@@ -16,10 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 Eigen::Isometry3d boxPose(const core::Box3& b) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = b.centre;
-  T.linear() = Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return T;
+  return core::fromRollPitchYaw(0, 0, b.yaw, b.centre);
 }
 
 // Per track, the moving points of its measured frames inside its box (grown by margin_m), in
@@ -111,7 +109,6 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
 
 // The dense frame and per camera the dense and raw depth maps (and the truth, when present).
 struct FrameProducts {
-  std::size_t dense_points = 0;
   std::vector<Eigen::Vector3f> dense;
   std::vector<cv::Mat> dense_depth, raw_depth, gt_depth;
 };
@@ -154,10 +151,9 @@ DensifyStageResult runDensify(
     const auto objects = config.tracked_objects
                              ? placedObjects(tracks, clouds, poses[i], static_cast<int>(i))
                              : std::vector<densify::PlacedObject>{};
-    const densify::DenseFrame d = densify::densifyFrame(
+    densify::DenseFrame d = densify::densifyFrame(
         tiles, poses[i], scans[i], intensity,
         labels.size() > i ? labels[i] : std::vector<uint16_t>{}, objects, config.frame);
-    p.dense_points = d.points.size();
     const std::string name = seq.frameName(i);
     if (config.write_scans) {
       core::PointCloud cloud;
@@ -176,7 +172,7 @@ DensifyStageResult runDensify(
       p.dense_depth.push_back(depth);
       p.raw_depth.push_back(densify::projectDepth(scans[i], cameras[c]));
     }
-    p.dense = d.points;
+    p.dense = std::move(d.points);
   };
   // Frames in parallel batches; the scores are added in frame order (deterministic).
   constexpr std::size_t kBatch = 8;
@@ -187,7 +183,7 @@ DensifyStageResult runDensify(
     tbb::parallel_for(b, e, [&](std::size_t i) { frame(i, products[i - b]); });
     for (std::size_t i = b; i < e; ++i) {
       FrameProducts& p = products[i - b];
-      r.dense_points += p.dense_points;
+      r.dense_points += p.dense.size();
       r.raw_points += scans[i].size();
       density.addPoints(p.dense, scans[i]);
       for (std::size_t k = 0; k < p.gt_depth.size(); ++k) {

@@ -1,5 +1,6 @@
 # Dependencies point one way: core <- eval, io <- sim, odometry, dynamics, mapping, image, fseg,
-# fusion <- outputs <- pipeline <- apps. fseg is the only library that links LibTorch (and its
+# fusion <- outputs <- pipeline <- apps; io, eval <- scoring (folders of predictions scored
+# against a log's truth); io, core <- report (pictures of a finished run). fseg is the only library that links LibTorch (and its
 # headers never include LibTorch's).
 add_subdirectory(core)
 add_subdirectory(eval)
@@ -15,3 +16,5 @@ add_subdirectory(fusion)
 add_subdirectory(outputs)
 add_subdirectory(outputs/boxes)
 add_subdirectory(outputs/densify)
+add_subdirectory(scoring)
+add_subdirectory(report)

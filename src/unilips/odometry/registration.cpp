@@ -30,7 +30,9 @@ NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core
                           const std::vector<uint8_t>* on_ground) {
   const double k2 = kernel * kernel;
   const Eigen::Vector3d up = T.rotation().col(2);
-  return tbb::parallel_reduce(
+  // Deterministic reduce: the same chunks summed in the same order on every run, so a log gives
+  // bit-identical poses run after run (resumed runs match uninterrupted ones).
+  return tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, source.size(), 1024), NormalEquations{},
       [&](const tbb::blocked_range<std::size_t>& r, NormalEquations acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {

@@ -1,0 +1,1 @@
+// `unilips eval`: replaced by the eval command.

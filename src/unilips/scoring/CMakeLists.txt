@@ -1,0 +1,3 @@
+unilips_module(scoring
+  SOURCES placeholder.cpp
+  DEPS unilips::eval unilips::io unilips::core)

@@ -59,8 +59,12 @@ TEST(Run, SimulatedDriveWritesPosesMovingFlagsAndMetrics) {
   EXPECT_GE(m["mos_init.iou"].get<double>(), 50.0);
   EXPECT_TRUE(fs::exists(out / "run.yaml"));
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
-  // A second run refuses to replace the folder unless asked to.
-  EXPECT_THROW(pipeline::runPipeline(drive, out, {}), std::runtime_error);
+  // A second run finds every stage up to date and keeps the folder as it is.
+  const auto again = pipeline::runPipeline(drive, out, {});
+  EXPECT_TRUE(again.stages_run.empty());
+  EXPECT_EQ(again.stages_skipped.size(), 6u);
+  EXPECT_EQ(io::readKittiPoses(out / "poses/odometry.txt").size(), 25u);
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
   fs::remove_all(drive);
   fs::remove_all(out);
 }

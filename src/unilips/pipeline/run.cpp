@@ -1,178 +1,236 @@
 #include "unilips/pipeline/run.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
-#include <chrono>
+#include <array>
+#include <sstream>
 #include <stdexcept>
 
-#include "unilips/core/labels.hpp"
 #include "unilips/io/atomic_file.hpp"
-#include "unilips/io/boxes_file.hpp"
-#include "unilips/io/label_file.hpp"
-#include "unilips/io/ply.hpp"
-#include "unilips/io/poses_file.hpp"
 #include "unilips/pipeline/metrics.hpp"
+#include "unilips/pipeline/run_outputs.hpp"
 #include "unilips/pipeline/run_yaml.hpp"
+#include "unilips/pipeline/stage_state.hpp"
 
 namespace unilips::pipeline {
 namespace fs = std::filesystem;
 namespace {
 
-// labels/<frame>.label (when there are semantics), mos/<frame>.label, map/refined.ply.
-void writeFusionOutputs(const fs::path& tmp, const io::Sequence& seq, const mapping::StaticMap& map,
-                        const FusionStageResult& f) {
-  for (std::size_t i = 0; i < seq.numFrames(); ++i) {
-    const std::string name = seq.frameName(i) + ".label";
-    if (f.has_semantics)
-      io::writeLabels(tmp / "labels" / name,
-                      std::vector<uint32_t>(f.labels[i].begin(), f.labels[i].end()));
-    std::vector<uint32_t> mos(f.moving[i].size());
-    for (std::size_t k = 0; k < mos.size(); ++k)
-      mos[k] = f.moving[i][k] ? core::label::kMoving : core::label::kMosStatic;
-    io::writeLabels(tmp / "mos" / name, mos);
+// Bump when a stage's results change meaning: older checkpoints then count as absent.
+constexpr const char* kStateVersion = "unilips 0.1.0 state 1";
+constexpr std::array<const char*, 6> kStages = {"lidar",  "mapping", "image",
+                                                "fusion", "boxes",   "densify"};
+enum Stage { kLidar, kMapping, kImage, kFusion, kBoxes, kDensify };
+
+// Top-level sections of run.yaml ("odometry" -> its header and indented lines).
+std::map<std::string, std::string> yamlSections(const std::string& yaml) {
+  std::map<std::string, std::string> sections;
+  std::istringstream in(yaml);
+  std::string line, current;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] != ' ') current = line.substr(0, line.find(':'));
+    sections[current] += line + '\n';
   }
-  std::vector<Eigen::Vector3f> xyz;
-  io::PlyField label{"label", {}, {}}, probability{"static_probability", {}, {}};
-  for (std::size_t m = 0; m < map.points.size(); ++m) {
-    if (!f.in_refined[m]) continue;
-    xyz.push_back(map.points[m]);
-    label.u32.push_back(f.map_labels[m]);
-    probability.f32.push_back(f.static_probability[m]);
+  return sections;
+}
+
+// Each stage's key: the keys before it and the settings it reads (run.hpp "Resuming"). The
+// input's identity is its absolute path, format, frame count and first / last frame.
+std::array<uint64_t, 6> stageKeys(const fs::path& input, const io::Sequence& seq,
+                                  const RunConfig& config) {
+  auto s = yamlSections(runYaml(input, config));
+  const std::size_t n = seq.numFrames();
+  const std::string identity = fmt::format(
+      "{}\n{}{}{} {} {} {:.9f} {:.9f}\n", kStateVersion, s["version"], s["input"], seq.format(), n,
+      seq.frameName(0) + "/" + seq.frameName(n - 1), seq.frameTime(0), seq.frameTime(n - 1));
+  const std::array<std::string, 6> settings = {
+      s["odometry"] + s["mos"], "mapping defaults\n", s["labels2d"] + s["lifting"] + s["fseg"],
+      s["fusion"] + s["iwu"],   s["boxes"],           s["densify"]};
+  std::array<uint64_t, 6> keys{};
+  std::string chain = identity;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    keys[k] = stableHash(chain + kStages[k] + "\n" + settings[k]);
+    chain = fmt::format("{:016x}\n", keys[k]);
   }
-  io::writePly(
-      tmp / "map" / "refined.ply", xyz,
-      xyz.empty() ? std::vector<io::PlyField>{} : std::vector<io::PlyField>{label, probability});
+  return keys;
 }
 
-// boxes/<frame>.txt in each scan's LiDAR frame, boxes/boxes.json in the world frame.
-void writeBoxesOutputs(const fs::path& tmp, const io::Sequence& seq, const BoxesStageResult& b) {
-  std::vector<std::string> names(seq.numFrames());
-  for (std::size_t i = 0; i < seq.numFrames(); ++i) {
-    names[i] = seq.frameName(i);
-    io::writeFrameBoxes(tmp / "boxes" / (names[i] + ".txt"), b.boxes_lidar[i]);
+fs::path statePath(const fs::path& dir, Stage stage) {
+  return dir / "state" / (std::string(kStages[stage]) + ".bin");
+}
+
+// A folder `unilips run` may work in: empty, or holding a run's checkpoints or run.yaml.
+bool isRunFolder(const fs::path& dir) {
+  return fs::is_empty(dir) || fs::exists(dir / "state") || fs::exists(dir / "run.yaml");
+}
+
+// Where this run works: OUT.partial, resumed when a killed run left it, or OUT itself moved
+// there to be brought up to date. Returns true when the folder was created empty here.
+bool prepareWorkFolder(const fs::path& out, const fs::path& tmp, bool overwrite) {
+  if (fs::exists(out) && !isRunFolder(out))
+    throw std::runtime_error(out.string() +
+                             ": exists and is not a unilips run; refusing to replace it");
+  if (overwrite) fs::remove_all(tmp);
+  if (fs::exists(tmp)) {
+    if (!isRunFolder(tmp))
+      throw std::runtime_error(tmp.string() +
+                               ": exists and is not a unilips run; remove it or pass --overwrite");
+    return false;
   }
-  io::writeNuscenesJson(tmp / "boxes" / "boxes.json", names, b.boxes_world,
-                        "unilips moving-object boxes (world frame of poses/refined.txt)");
-}
-
-std::string boxesLogLines(const BoxesStageResult& b) {
-  if (!b.ran) return "boxes skipped (boxes.enabled: false)\n";
-  return fmt::format(
-      "boxes {:.2f} s (detection {:.2f}, tracking {:.2f}, splines {:.2f}): {} cuboids, {} "
-      "tracks\n",
-      b.detect_s + b.track_s + b.smooth_s, b.detect_s, b.track_s, b.smooth_s, b.detections,
-      b.tracks.size());
-}
-
-std::string densifyLogLines(const DensifyStageResult& d) {
-  if (!d.ran) return "densify skipped (densify.enabled: false)\n";
-  return fmt::format("densify {:.2f} s: {} dense points from {} raw ({:.2f} x)\n", d.densify_s,
-                     d.dense_points, d.raw_points, d.density_ratio_all);
-}
-
-std::string fusionLogLines(const FusionStageResult& f) {
-  return fmt::format(
-      "fusion {:.2f} s (accumulation {:.2f}, propagation {:.2f}, IWU {:.2f}, "
-      "outputs {:.2f}): M_refined keeps {} map points\n",
-      f.accumulate_s + f.propagate_s + f.iwu_s + f.outputs_s, f.accumulate_s, f.propagate_s,
-      f.iwu_s, f.outputs_s, f.refined_points);
-}
-
-std::string imageLogLines(const ImageStageResult& r) {
-  if (!r.ran) return "lifting skipped: no 2D label maps (labels2d.source)\n";
-  return fmt::format(
-      "lifting {:.2f} s from {}: {} points in a camera view, {} dropped as occluded, {} labelled"
-      "{}\n",
-      r.lifting_s, r.source, r.points_inside, r.points_occluded, r.points_labelled,
-      r.frames_without_maps ? fmt::format(" ({} frames had no label map)", r.frames_without_maps)
-                            : std::string());
+  if (fs::exists(out) && !overwrite) {
+    fs::rename(out, tmp);
+    return false;
+  }
+  fs::create_directories(tmp);
+  return true;
 }
 
 }  // namespace
 
 RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const RunConfig& config,
                        const Progress& progress) {
-  const fs::path out = io::folderPath(out_arg);
-  if (fs::exists(out) && !config.overwrite)
-    throw std::runtime_error(out.string() + ": already exists (pass --overwrite to replace it)");
-  if (fs::exists(out) && !fs::exists(out / "run.yaml") && !fs::is_empty(out))
-    throw std::runtime_error(out.string() +
-                             ": exists and is not a unilips run; refusing to replace it");
+  const fs::path out = io::folderPath(out_arg), tmp = io::partialPath(out);
   const auto seq = io::openSequence(input);
   if (seq->numFrames() == 0) throw std::runtime_error(input.string() + ": no LiDAR frames");
+  const std::size_t n = seq->numFrames();
   // Label maps first: a bad model file or folder fails before the LiDAR branch runs.
   const auto label_source = makeLabelSource(config.image.labels, *seq);
-  const fs::path tmp = io::partialPath(out);
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
-  // A run that fails leaves no half-written folder behind.
-  struct RemoveOnFailure {
+  const auto keys = stageKeys(input, *seq, config);
+  // A run that fails before finishing a stage leaves no folder behind; finished stages are kept
+  // in OUT.partial for the next run to resume from.
+  struct OnFailure {
     const fs::path& dir;
+    bool fresh;
     bool done = false;
-    ~RemoveOnFailure() {
+    ~OnFailure() {
       std::error_code ec;
-      if (!done) fs::remove_all(dir, ec);
+      if (done) return;
+      if (fresh && (!fs::exists(dir / "state", ec) || fs::is_empty(dir / "state", ec)))
+        fs::remove_all(dir, ec);
+      else if (fs::exists(dir, ec))
+        spdlog::warn("{}: finished stages kept; run the same command again to resume",
+                     dir.string());
     }
-  } guard{tmp};
+  } guard{tmp, prepareWorkFolder(out, tmp, config.overwrite)};
+  fs::create_directories(tmp / "state");
 
-  LidarBranchResult lidar = runLidarBranch(*seq, config.lidar, progress, true);
-  io::writeKittiPoses(tmp / "poses" / "odometry.txt", lidar.poses);
-  for (std::size_t i = 0; i < seq->numFrames(); ++i) {
-    std::vector<uint32_t> words(lidar.moving[i].size());
-    for (std::size_t k = 0; k < words.size(); ++k)
-      words[k] = lidar.moving[i][k] ? core::label::kMoving : core::label::kMosStatic;
-    io::writeLabels(tmp / "mos_init" / (seq->frameName(i) + ".label"), words);
-  }
-  if (progress) progress("mapping", 0, 1);
-  MappingStageConfig mapping_config = config.mapping;
-  mapping_config.use_imu = mapping_config.use_imu && config.lidar.use_imu;
-  const MappingStageResult mapped =
-      runMapping(*seq, lidar.deskewed, lidar.moving, lidar.poses, mapping_config);
-  if (progress) progress("mapping", 1, 1);
-  io::writeKittiPoses(tmp / "poses" / "refined.txt", mapped.refined.T_world_scan);
-  std::vector<uint32_t> observations(mapped.map.points.size());
-  for (std::size_t k = 0; k < observations.size(); ++k)
-    observations[k] = static_cast<uint32_t>(mapped.map.observed_by[k].size());
-  io::writePly(tmp / "map" / "static.ply", mapped.map.points,
-               {io::PlyField{"observations", {}, observations}});
-  const ImageStageResult lifted =
-      runImageStage(*seq, lidar.deskewed, mapped.refined.T_world_scan, config.image,
-                    label_source.get(), progress, tmp / "seg2d");
-  if (lifted.ran)
-    for (std::size_t i = 0; i < seq->numFrames(); ++i)
-      io::writeLabels(tmp / "lifted" / (seq->frameName(i) + ".label"),
-                      std::vector<uint32_t>(lifted.lifted[i].begin(), lifted.lifted[i].end()));
-  const FusionStageResult fused =
-      runFusion(*seq, lidar.deskewed, mapped.refined.T_world_scan, mapped.map, lifted,
-                config.fusion, config.mapping, progress);
-  writeFusionOutputs(tmp, *seq, mapped.map, fused);
-  const BoxesStageResult boxed = runBoxes(*seq, lidar.deskewed, mapped.refined.T_world_scan,
-                                          lifted.lifted, fused.moving, config.boxes, progress);
-  if (boxed.ran) writeBoxesOutputs(tmp, *seq, boxed);
-  const DensifyStageResult dense = runDensify(
-      *seq, lidar.deskewed, mapped.refined.T_world_scan, mapped.map.points, fused.map_labels,
-      fused.in_refined, fused.labels, fused.moving, boxed.tracks, config.densify, tmp, progress);
-  Metrics metrics = lidarBranchMetrics(*seq, lidar);
-  addMappingMetrics(*seq, mapped, metrics);
-  addImageMetrics(lifted, metrics);
-  addFusionMetrics(fused, metrics);
-  addBoxesMetrics(boxed, metrics);
-  addDensifyMetrics(dense, metrics);
   RunSummary summary;
-  summary.frames = seq->numFrames();
-  summary.metrics_json = metricsJson(metrics);
+  summary.frames = n;
+  StageStamp stamp;
+  // A stage that runs first drops its own checkpoint and every later one, and its old outputs.
+  const auto begin = [&](Stage stage, std::initializer_list<const char*> outputs) {
+    for (std::size_t k = stage; k < kStages.size(); ++k)
+      fs::remove(statePath(tmp, static_cast<Stage>(k)));
+    for (const char* o : outputs) fs::remove_all(tmp / o);
+    summary.stages_run.push_back(kStages[stage]);
+  };
+  const auto skipped = [&](Stage stage, const std::optional<StageStamp>& s) {
+    if (!s) return false;
+    stamp = *s;
+    summary.stages_skipped.push_back(kStages[stage]);
+    return true;
+  };
+  const auto finish = [&](Stage stage, const std::string& log_lines) {
+    stamp.key = keys[stage];
+    stamp.log += log_lines;
+    io::writeTextAtomic(tmp / "log.txt", stamp.log);
+  };
+
+  LidarBranchResult lidar;
+  std::vector<std::vector<Eigen::Vector3f>> scans;  // deskewed, sensor frame
+  if (!skipped(kLidar, loadLidarState(statePath(tmp, kLidar), keys[kLidar], lidar))) {
+    begin(kLidar, {"poses/odometry.txt", "mos_init"});
+    lidar = runLidarBranch(*seq, config.lidar, progress, true);
+    scans = std::move(lidar.deskewed);
+    writeLidarOutputs(tmp, *seq, lidar);
+    stamp.metrics = lidarBranchMetrics(*seq, lidar);
+    finish(kLidar, lidarLogLines(input, *seq, lidar));
+    saveLidarState(statePath(tmp, kLidar), stamp, lidar);
+  }
+  // Resumed after the LiDAR branch: the deskewed scans again from the log and the poses.
+  const auto needScans = [&] {
+    if (!scans.empty()) return;
+    scans.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      scans[i] = deskewedScan(*seq, i, lidar.poses).xyz;
+      if (progress) progress("deskew", static_cast<int>(i + 1), static_cast<int>(n));
+    }
+  };
+
+  MappingStageResult mapped;
+  if (!skipped(kMapping, loadMappingState(statePath(tmp, kMapping), keys[kMapping], mapped))) {
+    begin(kMapping, {"poses/refined.txt", "map/static.ply"});
+    needScans();
+    if (progress) progress("mapping", 0, 1);
+    MappingStageConfig mapping_config = config.mapping;
+    mapping_config.use_imu = mapping_config.use_imu && config.lidar.use_imu;
+    mapped = runMapping(*seq, scans, lidar.moving, lidar.poses, mapping_config);
+    if (progress) progress("mapping", 1, 1);
+    writeMappingOutputs(tmp, mapped);
+    addMappingMetrics(*seq, mapped, stamp.metrics);
+    finish(kMapping, mappingLogLines(mapped));
+    saveMappingState(statePath(tmp, kMapping), stamp, mapped);
+  }
+  const auto& T_world_scan = mapped.refined.T_world_scan;
+
+  ImageStageResult lifted;
+  if (!skipped(kImage, loadImageState(statePath(tmp, kImage), keys[kImage], lifted))) {
+    begin(kImage, {"seg2d", "lifted"});
+    needScans();
+    lifted = runImageStage(*seq, scans, T_world_scan, config.image, label_source.get(), progress,
+                           tmp / "seg2d");
+    writeImageOutputs(tmp, *seq, lifted);
+    addImageMetrics(lifted, stamp.metrics);
+    finish(kImage, imageLogLines(lifted));
+    saveImageState(statePath(tmp, kImage), stamp, lifted);
+  }
+
+  FusionStageResult fused;
+  if (!skipped(kFusion, loadFusionState(statePath(tmp, kFusion), keys[kFusion], fused))) {
+    begin(kFusion, {"labels", "mos", "map/refined.ply"});
+    needScans();
+    fused = runFusion(*seq, scans, T_world_scan, mapped.map, lifted, config.fusion, config.mapping,
+                      progress);
+    writeFusionOutputs(tmp, *seq, mapped.map, fused);
+    addFusionMetrics(fused, stamp.metrics);
+    finish(kFusion, fusionLogLines(fused));
+    saveFusionState(statePath(tmp, kFusion), stamp, fused);
+  }
+
+  BoxesStageResult boxed;
+  if (!skipped(kBoxes, loadBoxesState(statePath(tmp, kBoxes), keys[kBoxes], boxed))) {
+    begin(kBoxes, {"boxes"});
+    needScans();
+    boxed =
+        runBoxes(*seq, scans, T_world_scan, lifted.lifted, fused.moving, config.boxes, progress);
+    writeBoxesOutputs(tmp, *seq, boxed);
+    addBoxesMetrics(boxed, stamp.metrics);
+    finish(kBoxes, boxesLogLines(boxed));
+    saveBoxesState(statePath(tmp, kBoxes), stamp, boxed);
+  }
+
+  if (!skipped(kDensify, loadStampOnly(statePath(tmp, kDensify), keys[kDensify]))) {
+    begin(kDensify, {"dense"});
+    needScans();
+    const DensifyStageResult dense =
+        runDensify(*seq, scans, T_world_scan, mapped.map.points, fused.map_labels, fused.in_refined,
+                   fused.labels, fused.moving, boxed.tracks, config.densify, tmp, progress);
+    addDensifyMetrics(dense, stamp.metrics);
+    finish(kDensify, densifyLogLines(dense));
+    saveStampOnly(statePath(tmp, kDensify), stamp);
+  }
+
+  summary.metrics_json = metricsJson(stamp.metrics);
   io::writeTextAtomic(tmp / "metrics.json", summary.metrics_json);
+  const auto list = [](const std::vector<std::string>& v) {
+    return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", "));
+  };
   io::writeTextAtomic(
       tmp / "log.txt",
-      fmt::format("input {} ({}, {} frames)\nodometry {:.2f} s ({} frames with the IMU prior)\n"
-                  "mos_init {:.2f} s\nmapping {:.2f} s ({} keyframes, {} verified loops)\n"
-                  "static map {:.2f} s ({} points)\n{}",
-                  input.string(), seq->format(), seq->numFrames(), lidar.odometry_s,
-                  lidar.frames_with_imu, lidar.mos_s, mapped.mapping_s,
-                  mapped.refined.keyframes.size(), mapped.refined.loops.size(), mapped.map_s,
-                  mapped.map.points.size(),
-                  imageLogLines(lifted) + fusionLogLines(fused) + boxesLogLines(boxed) +
-                      densifyLogLines(dense)));
+      stamp.log + fmt::format("stages run: {}\nstages up to date (kept): {}\n",
+                              list(summary.stages_run), list(summary.stages_skipped)));
   io::writeTextAtomic(tmp / "run.yaml", runYaml(input, config));
   if (fs::exists(out)) fs::remove_all(out);
   fs::rename(tmp, out);

@@ -7,9 +7,18 @@
 // and dense/depth_<camera>/<frame>.png, run.yaml, log.txt
 // and metrics.json (figures against the log's ground truth
 // when it has some). The folder is built as OUT.partial and renamed when complete.
+//
+// Resuming: every stage leaves a checkpoint in state/<stage>.bin (see stage_state.hpp). A run
+// into a folder that holds one (OUT.partial of a killed run, or a finished OUT, which is moved
+// to OUT.partial while it is brought up to date) skips each stage whose key still matches: same
+// input, same settings of that stage and of every stage before it, same unilips state version.
+// The stages are deterministic, so a resumed run writes the same files as an uninterrupted one
+// (metrics.json's runtime.* of kept stages are those of the run that computed them). overwrite:
+// start from nothing.
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <vector>
 
 #include "unilips/pipeline/boxes_stage.hpp"
 #include "unilips/pipeline/densify_stage.hpp"
@@ -27,12 +36,14 @@ struct RunConfig {
   FusionStageConfig fusion;
   BoxesStageConfig boxes;
   DensifyStageConfig densify;
-  bool overwrite = false;  // replace OUT when it is an earlier run's output
+  bool overwrite = false;  // recompute everything (else: resume / bring OUT up to date)
 };
 
 struct RunSummary {
   std::size_t frames = 0;
-  std::string metrics_json;  // the metrics.json text
+  std::string metrics_json;                 // the metrics.json text
+  std::vector<std::string> stages_run;      // lidar, mapping, image, fusion, boxes, densify
+  std::vector<std::string> stages_skipped;  // up to date: kept from an earlier run
 };
 
 RunSummary runPipeline(const std::filesystem::path& input, const std::filesystem::path& out,

@@ -1,0 +1,128 @@
+#include "unilips/pipeline/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include "unilips/core/labels.hpp"
+#include "unilips/io/boxes_file.hpp"
+#include "unilips/io/label_file.hpp"
+#include "unilips/io/ply.hpp"
+#include "unilips/io/poses_file.hpp"
+
+namespace unilips::pipeline {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<uint32_t> mosWords(const std::vector<uint8_t>& moving) {
+  std::vector<uint32_t> words(moving.size());
+  for (std::size_t k = 0; k < words.size(); ++k)
+    words[k] = moving[k] ? core::label::kMoving : core::label::kMosStatic;
+  return words;
+}
+
+}  // namespace
+
+void writeLidarOutputs(const fs::path& dir, const io::Sequence& seq, const LidarBranchResult& r) {
+  io::writeKittiPoses(dir / "poses" / "odometry.txt", r.poses);
+  for (std::size_t i = 0; i < seq.numFrames(); ++i)
+    io::writeLabels(dir / "mos_init" / (seq.frameName(i) + ".label"), mosWords(r.moving[i]));
+}
+
+void writeMappingOutputs(const fs::path& dir, const MappingStageResult& r) {
+  io::writeKittiPoses(dir / "poses" / "refined.txt", r.refined.T_world_scan);
+  std::vector<uint32_t> observations(r.map.points.size());
+  for (std::size_t k = 0; k < observations.size(); ++k)
+    observations[k] = static_cast<uint32_t>(r.map.observed_by[k].size());
+  io::writePly(dir / "map" / "static.ply", r.map.points,
+               {io::PlyField{"observations", {}, observations}});
+}
+
+void writeImageOutputs(const fs::path& dir, const io::Sequence& seq, const ImageStageResult& r) {
+  if (!r.ran) return;
+  for (std::size_t i = 0; i < seq.numFrames(); ++i)
+    io::writeLabels(dir / "lifted" / (seq.frameName(i) + ".label"),
+                    std::vector<uint32_t>(r.lifted[i].begin(), r.lifted[i].end()));
+}
+
+void writeFusionOutputs(const fs::path& dir, const io::Sequence& seq, const mapping::StaticMap& map,
+                        const FusionStageResult& f) {
+  for (std::size_t i = 0; i < seq.numFrames(); ++i) {
+    const std::string name = seq.frameName(i) + ".label";
+    if (f.has_semantics)
+      io::writeLabels(dir / "labels" / name,
+                      std::vector<uint32_t>(f.labels[i].begin(), f.labels[i].end()));
+    io::writeLabels(dir / "mos" / name, mosWords(f.moving[i]));
+  }
+  std::vector<Eigen::Vector3f> xyz;
+  io::PlyField label{"label", {}, {}}, probability{"static_probability", {}, {}};
+  for (std::size_t m = 0; m < map.points.size(); ++m) {
+    if (!f.in_refined[m]) continue;
+    xyz.push_back(map.points[m]);
+    label.u32.push_back(f.map_labels[m]);
+    probability.f32.push_back(f.static_probability[m]);
+  }
+  io::writePly(
+      dir / "map" / "refined.ply", xyz,
+      xyz.empty() ? std::vector<io::PlyField>{} : std::vector<io::PlyField>{label, probability});
+}
+
+void writeBoxesOutputs(const fs::path& dir, const io::Sequence& seq, const BoxesStageResult& b) {
+  if (!b.ran) return;
+  std::vector<std::string> names(seq.numFrames());
+  for (std::size_t i = 0; i < seq.numFrames(); ++i) {
+    names[i] = seq.frameName(i);
+    io::writeFrameBoxes(dir / "boxes" / (names[i] + ".txt"), b.boxes_lidar[i]);
+  }
+  io::writeNuscenesJson(dir / "boxes" / "boxes.json", names, b.boxes_world,
+                        "unilips moving-object boxes (world frame of poses/refined.txt)");
+}
+
+std::string lidarLogLines(const fs::path& input, const io::Sequence& seq,
+                          const LidarBranchResult& r) {
+  return fmt::format(
+      "input {} ({}, {} frames)\nodometry {:.2f} s ({} frames with the IMU prior)\n"
+      "mos_init {:.2f} s\n",
+      input.string(), seq.format(), seq.numFrames(), r.odometry_s, r.frames_with_imu, r.mos_s);
+}
+
+std::string mappingLogLines(const MappingStageResult& r) {
+  return fmt::format(
+      "mapping {:.2f} s ({} keyframes, {} verified loops)\n"
+      "static map {:.2f} s ({} points)\n",
+      r.mapping_s, r.refined.keyframes.size(), r.refined.loops.size(), r.map_s,
+      r.map.points.size());
+}
+
+std::string boxesLogLines(const BoxesStageResult& b) {
+  if (!b.ran) return "boxes skipped (boxes.enabled: false)\n";
+  return fmt::format(
+      "boxes {:.2f} s (detection {:.2f}, tracking {:.2f}, splines {:.2f}): {} cuboids, {} "
+      "tracks\n",
+      b.detect_s + b.track_s + b.smooth_s, b.detect_s, b.track_s, b.smooth_s, b.detections,
+      b.tracks.size());
+}
+
+std::string densifyLogLines(const DensifyStageResult& d) {
+  if (!d.ran) return "densify skipped (densify.enabled: false)\n";
+  return fmt::format("densify {:.2f} s: {} dense points from {} raw ({:.2f} x)\n", d.densify_s,
+                     d.dense_points, d.raw_points, d.density_ratio_all);
+}
+
+std::string fusionLogLines(const FusionStageResult& f) {
+  return fmt::format(
+      "fusion {:.2f} s (accumulation {:.2f}, propagation {:.2f}, IWU {:.2f}, "
+      "outputs {:.2f}): M_refined keeps {} map points\n",
+      f.accumulate_s + f.propagate_s + f.iwu_s + f.outputs_s, f.accumulate_s, f.propagate_s,
+      f.iwu_s, f.outputs_s, f.refined_points);
+}
+
+std::string imageLogLines(const ImageStageResult& r) {
+  if (!r.ran) return "lifting skipped: no 2D label maps (labels2d.source)\n";
+  return fmt::format(
+      "lifting {:.2f} s from {}: {} points in a camera view, {} dropped as occluded, {} labelled"
+      "{}\n",
+      r.lifting_s, r.source, r.points_inside, r.points_occluded, r.points_labelled,
+      r.frames_without_maps ? fmt::format(" ({} frames had no label map)", r.frames_without_maps)
+                            : std::string());
+}
+
+}  // namespace unilips::pipeline

@@ -1,0 +1,135 @@
+// Resumable runs (run.hpp "Resuming"): a run that stops in the middle of a stage keeps the
+// stages it finished in OUT.partial, and the next run continues from there and writes the same
+// files as an uninterrupted run; a changed setting reruns its stage and the later ones only.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "unilips/pipeline/run.hpp"
+#include "unilips/sim/simulator.hpp"
+
+using namespace unilips;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempPath(const std::string& name) {
+  return fs::temp_directory_path() / ("unilips_resume_" + name + "_" + std::to_string(::getpid()));
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Every file of a run but log.txt, state/ and metrics.json's runtime.* figures.
+void expectSameOutputs(const fs::path& a, const fs::path& b) {
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), a);
+    if (rel == "log.txt" || *rel.begin() == "state") continue;
+    ASSERT_TRUE(fs::exists(b / rel)) << rel;
+    ++files;
+    if (rel == "metrics.json") {
+      auto ma = nlohmann::json::parse(bytes(a / rel)), mb = nlohmann::json::parse(bytes(b / rel));
+      for (auto* m : {&ma, &mb})
+        for (auto it = m->begin(); it != m->end();)
+          it = it.key().rfind("runtime.", 0) == 0 ? m->erase(it) : std::next(it);
+      EXPECT_EQ(ma, mb);
+    } else {
+      EXPECT_TRUE(bytes(a / rel) == bytes(b / rel)) << rel << " differs";
+    }
+  }
+  EXPECT_GT(files, 50u);
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sim::SimConfig c;
+    c.frames = 12;
+    c.world.seed = 5;
+    sim::simulate(c, tempPath("drive"));
+    pipeline::RunConfig run;
+    run.densify.write_scans = false;
+    pipeline::runPipeline(tempPath("drive"), tempPath("whole"), run);
+  }
+  static void TearDownTestSuite() {
+    for (const char* n : {"drive", "whole"}) fs::remove_all(tempPath(n));
+  }
+};
+
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+}  // namespace
+
+TEST_F(Resume, StoppedInTheMiddleOfAStageResumesToTheSameFiles) {
+  const fs::path out = tempPath("stopped");
+  pipeline::RunConfig run;
+  run.densify.write_scans = false;
+  // Stop half way through the fusion stage's IWU.
+  const auto stop = [](const std::string& stage, int done, int total) {
+    if (stage == "iwu" && done >= total / 2) throw Interrupted();
+  };
+  EXPECT_THROW(pipeline::runPipeline(tempPath("drive"), out, run, stop), Interrupted);
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path partial = out.string() + ".partial";
+  ASSERT_TRUE(fs::exists(partial / "state" / "image.bin"));
+  EXPECT_FALSE(fs::exists(partial / "state" / "fusion.bin"));
+  EXPECT_FALSE(fs::exists(partial / "metrics.json"));
+
+  const auto resumed = pipeline::runPipeline(tempPath("drive"), out, run);
+  EXPECT_EQ(resumed.stages_skipped, (std::vector<std::string>{"lidar", "mapping", "image"}));
+  EXPECT_EQ(resumed.stages_run, (std::vector<std::string>{"fusion", "boxes", "densify"}));
+  EXPECT_FALSE(fs::exists(partial));
+  expectSameOutputs(tempPath("whole"), out);
+  expectSameOutputs(out, tempPath("whole"));
+  fs::remove_all(out);
+}
+
+TEST_F(Resume, AChangedSettingRerunsItsStageAndTheLaterOnes) {
+  const fs::path out = tempPath("changed");
+  fs::copy(tempPath("whole"), out, fs::copy_options::recursive);
+  pipeline::RunConfig run;
+  run.densify.write_scans = false;
+  run.boxes.smooth = false;
+  const auto s = pipeline::runPipeline(tempPath("drive"), out, run);
+  EXPECT_EQ(s.stages_run, (std::vector<std::string>{"boxes", "densify"}));
+  // Back to the first settings: the boxes stage runs again and gives the first files.
+  run.boxes.smooth = true;
+  const auto back = pipeline::runPipeline(tempPath("drive"), out, run);
+  EXPECT_EQ(back.stages_run, (std::vector<std::string>{"boxes", "densify"}));
+  expectSameOutputs(tempPath("whole"), out);
+  // --overwrite recomputes everything.
+  run.overwrite = true;
+  EXPECT_EQ(pipeline::runPipeline(tempPath("drive"), out, run).stages_run.size(), 6u);
+  // A damaged checkpoint counts as absent: its stage and the later ones run again.
+  const fs::path state = out / "state" / "mapping.bin";
+  fs::resize_file(state, fs::file_size(state) / 2);
+  run.overwrite = false;
+  const auto repaired = pipeline::runPipeline(tempPath("drive"), out, run);
+  EXPECT_EQ(repaired.stages_skipped, (std::vector<std::string>{"lidar"}));
+  expectSameOutputs(tempPath("whole"), out);
+  fs::remove_all(out);
+}
+
+TEST(ResumeFolder, AFolderThatIsNotARunIsRefused) {
+  sim::SimConfig c;
+  c.frames = 2;
+  c.camera = false;
+  sim::simulate(c, tempPath("tiny"));
+  const fs::path out = tempPath("foreign");
+  fs::create_directories(out.string() + ".partial");
+  std::ofstream(out.string() + ".partial/notes.txt") << "user data";
+  EXPECT_THROW(pipeline::runPipeline(tempPath("tiny"), out, {}), std::runtime_error);
+  EXPECT_TRUE(fs::exists(out.string() + ".partial/notes.txt"));
+  fs::remove_all(out.string() + ".partial");
+  fs::remove_all(tempPath("tiny"));
+}

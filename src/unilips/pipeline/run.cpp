@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -87,6 +88,22 @@ bool prepareWorkFolder(const fs::path& out, const fs::path& tmp, bool overwrite)
   return true;
 }
 
+// "resident X MB, peak Y MB" of this process (Linux /proc/self/status; empty elsewhere).
+std::string memoryNote() {
+  std::ifstream in("/proc/self/status");
+  std::string line, rss, peak;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string name;
+    long kb = 0;
+    fields >> name >> kb;
+    if (name == "VmRSS:") rss = std::to_string(kb / 1024);
+    if (name == "VmHWM:") peak = std::to_string(kb / 1024);
+  }
+  return rss.empty() ? std::string()
+                     : fmt::format("  memory: resident {} MB, peak {} MB\n", rss, peak);
+}
+
 }  // namespace
 
 RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const RunConfig& config,
@@ -134,7 +151,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   };
   const auto finish = [&](Stage stage, const std::string& log_lines) {
     stamp.key = keys[stage];
-    stamp.log += log_lines;
+    stamp.log += log_lines + memoryNote();
     io::writeTextAtomic(tmp / "log.txt", stamp.log);
   };
 

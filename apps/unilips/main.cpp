@@ -128,6 +128,27 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  std::string eval_pred, eval_gt, eval_out, eval_poses;
+  scoring::EvalOptions eval_options;
+  auto* eval = app.add_subcommand(
+      "eval",
+      "Score a prediction folder (labels/, mos/, poses/, boxes/, dense/, map/ in the standard "
+      "formats) against a log's ground truth by the eval protocols");
+  eval->add_option("--pred", eval_pred, "Prediction folder (e.g. a unilips run output)")
+      ->required();
+  eval->add_option("--gt", eval_gt,
+                   "Log with ground truth (simulator output, KITTI raw / odometry)")
+      ->required();
+  eval->add_option("--poses", eval_poses,
+                   "Poses file relative to --pred (default: poses/refined.txt, else "
+                   "poses/odometry.txt, else poses/poses.txt)");
+  eval->add_flag("--allow-missing", eval_options.allow_missing,
+                 "Score only the frames that have a prediction (default: a missing frame is an "
+                 "error)");
+  eval->add_flag("--boxes-all", eval_options.boxes_all,
+                 "Also score static ground-truth boxes (default: moving boxes only)");
+  eval->add_option("--out", eval_out, "Write the figures as JSON (metrics.json keys)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*simulate) {
@@ -137,6 +158,10 @@ int main(int argc, char** argv) {
     if (*info) return app::runInfo(info_dir);
     if (*demo) return app::runDemo(demo_out, demo_frames);
     if (*run) return app::runRun(run_input, run_out, run_config);
+    if (*eval) {
+      eval_options.poses_file = eval_poses;
+      return app::runEval(eval_pred, eval_gt, eval_options, eval_out);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "unilips: error: %s\n", e.what());
     return 1;

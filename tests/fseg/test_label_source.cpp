@@ -48,7 +48,7 @@ def forward(self, x: Tensor) -> Tensor:
   std::vector<std::vector<Eigen::Vector3f>> scans;
   for (std::size_t i = 0; i < seq->numFrames(); ++i)
     scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
-  const auto r = pipeline::runImageStage(*seq, scans, poses, config, {}, dir / "seg2d");
+  const auto r = pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config, {}, dir / "seg2d");
   ASSERT_TRUE(r.ran);
   EXPECT_EQ(r.source, "f_seg ensemble");
 
@@ -87,7 +87,7 @@ TEST(EnsembleLabelSource, BadModelFileIsAnInputErrorNamingIt) {
       {dir / "missing2.pt", fs::path(UNILIPS_CONFIG_DIR) / "label_tables/cityscapes.yaml"}};
   config.labels.ensemble_files.vocabulary = fs::path(UNILIPS_CONFIG_DIR) / "fseg/vocabulary.yaml";
   try {
-    pipeline::runImageStage(*seq, {}, *seq->referencePoses(), config);
+    pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config);
     FAIL() << "expected InputError";
   } catch (const io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();

@@ -56,7 +56,7 @@ Scored liftAndScore(const Drive& d, const pipeline::ImageStageConfig& config) {
   std::vector<std::vector<Eigen::Vector3f>> scans;
   for (std::size_t i = 0; i < seq->numFrames(); ++i)
     scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
-  const pipeline::ImageStageResult r = pipeline::runImageStage(*seq, scans, poses, config);
+  const pipeline::ImageStageResult r = pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config);
   EXPECT_TRUE(r.ran && r.has_scores);
   Scored s;
   s.miou_with = eval::computeIoU(r.with_mask).miou_pct;
@@ -111,15 +111,15 @@ TEST(ImageStage, NoLabelSourceSkipsTheStage) {
   const auto seq = io::openSequence(d.dir);
   pipeline::ImageStageConfig config;
   config.labels.source = "none";
-  const auto r = pipeline::runImageStage(*seq, {}, *seq->referencePoses(), config);
+  const auto r = pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config);
   EXPECT_FALSE(r.ran);
   config.labels.source = "folder";  // without a folder
-  EXPECT_THROW(pipeline::runImageStage(*seq, {}, *seq->referencePoses(), config),
+  EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config),
                std::invalid_argument);
   config.labels.folder = d.dir / "no_such_folder";
-  EXPECT_THROW(pipeline::runImageStage(*seq, {}, *seq->referencePoses(), config), io::InputError);
+  EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config), io::InputError);
   config.labels.source = "magic";
-  EXPECT_THROW(pipeline::runImageStage(*seq, {}, *seq->referencePoses(), config),
+  EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config),
                std::invalid_argument);
 }
 
@@ -144,7 +144,7 @@ TEST(ImageStage, FolderSourceMapsForeignLabelSpaces) {
   config.labels.source = "folder";
   config.labels.folder = folder;
   config.labels.table = fs::path(UNILIPS_CONFIG_DIR) / "label_tables/cityscapes.yaml";
-  const auto r = pipeline::runImageStage(*seq, scans, poses, config);
+  const auto r = pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config);
   ASSERT_TRUE(r.ran);
   EXPECT_EQ(r.frames_without_maps, seq->numFrames() - 2);  // only two frames have maps
   std::size_t labelled = 0;
@@ -164,7 +164,7 @@ TEST(ImageStage, FolderSourceMapsForeignLabelSpaces) {
   cv::imwrite((folder / "image_02" / (seq->frameName(0) + ".png")).string(),
               cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
   try {
-    pipeline::runImageStage(*seq, scans, poses, config);
+    pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config);
     FAIL() << "expected InputError";
   } catch (const io::InputError& e) {
     EXPECT_EQ(e.path(), folder / "image_02" / (seq->frameName(0) + ".png"));

@@ -22,16 +22,17 @@ core::Box3 moveBox(const core::Box3& b, const Eigen::Isometry3d& T) {
 }
 
 // The moving points of every scan with their labels, for the per-frame detector.
-std::vector<boxes::MovingScan> movingScans(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+std::vector<boxes::MovingScan> movingScans(const core::ScanSource& scans,
                                            const std::vector<Eigen::Isometry3d>& poses,
                                            const std::vector<std::vector<uint16_t>>& labels,
                                            const std::vector<std::vector<uint8_t>>& moving) {
   std::vector<boxes::MovingScan> out(scans.size());
   for (std::size_t i = 0; i < scans.size(); ++i) {
     out[i].T_world_lidar = poses[i];
-    for (std::size_t k = 0; k < scans[i].size() && k < moving[i].size(); ++k) {
+    const auto scan = scans.scan(i);
+    for (std::size_t k = 0; k < scan->size() && k < moving[i].size(); ++k) {
       if (!moving[i][k]) continue;
-      out[i].points_sensor.push_back(scans[i][k]);
+      out[i].points_sensor.push_back((*scan)[k]);
       out[i].labels.push_back(i < labels.size() && k < labels[i].size() ? labels[i][k]
                                                                         : core::label::kUnlabeled);
     }
@@ -108,8 +109,7 @@ std::vector<core::Box3> toWorldFrame(const std::vector<core::Box3>& boxes_lidar,
   return out;
 }
 
-BoxesStageResult runBoxes(const io::Sequence& seq,
-                          const std::vector<std::vector<Eigen::Vector3f>>& scans,
+BoxesStageResult runBoxes(const io::Sequence& seq, const core::ScanSource& scans,
                           const std::vector<Eigen::Isometry3d>& poses,
                           const std::vector<std::vector<uint16_t>>& labels,
                           const std::vector<std::vector<uint8_t>>& moving,

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "unilips/core/box.hpp"
+#include "unilips/core/scan_source.hpp"
 #include "unilips/eval/detection.hpp"
 #include "unilips/io/sequence.hpp"
 #include "unilips/outputs/boxes/detect.hpp"
@@ -53,8 +54,7 @@ struct BoxesStageResult {
 // scans: deskewed scans in their LiDAR frames; poses: refined T'; labels: per-point class
 // evidence for the boxes' classes -- the lifted labels (0 out of view; may be empty: classes by
 // size); moving: the fusion stage's moving flags.
-BoxesStageResult runBoxes(const io::Sequence& seq,
-                          const std::vector<std::vector<Eigen::Vector3f>>& scans,
+BoxesStageResult runBoxes(const io::Sequence& seq, const core::ScanSource& scans,
                           const std::vector<Eigen::Isometry3d>& poses,
                           const std::vector<std::vector<uint16_t>>& labels,
                           const std::vector<std::vector<uint8_t>>& moving,

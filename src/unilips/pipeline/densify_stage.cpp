@@ -27,27 +27,38 @@ struct ObjectCloud {
   std::vector<int> frame;
 };
 
-std::vector<ObjectCloud> objectClouds(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+std::vector<ObjectCloud> objectClouds(const core::ScanSource& scans,
                                       const std::vector<Eigen::Isometry3d>& poses,
                                       const std::vector<std::vector<uint8_t>>& moving,
                                       const std::vector<boxes::Track>& tracks, double margin_m) {
+  // The measured states of every frame, so each scan's moving points are read once.
+  std::vector<std::vector<std::pair<std::size_t, const boxes::TrackState*>>> at(scans.size());
+  for (std::size_t t = 0; t < tracks.size(); ++t)
+    for (const boxes::TrackState& s : tracks[t].states)
+      if (s.measured && s.frame >= 0 && static_cast<std::size_t>(s.frame) < scans.size())
+        at[static_cast<std::size_t>(s.frame)].emplace_back(t, &s);
   std::vector<ObjectCloud> out(tracks.size());
-  tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t t) {
-    for (const boxes::TrackState& s : tracks[t].states) {
-      if (!s.measured || s.frame < 0 || static_cast<std::size_t>(s.frame) >= scans.size()) continue;
-      const auto f = static_cast<std::size_t>(s.frame);
-      const Eigen::Isometry3f T_box_lidar = (boxPose(s.box).inverse() * poses[f]).cast<float>();
-      const Eigen::Vector3f half = (s.box.size_lwh / 2.0).cast<float>() +
+  for (std::size_t f = 0; f < at.size(); ++f) {  // frame order: each cloud in frame order
+    if (at[f].empty()) continue;
+    std::vector<Eigen::Vector3f> movers;
+    {
+      const auto scan = scans.scan(f);
+      for (std::size_t k = 0; k < scan->size() && k < moving[f].size(); ++k)
+        if (moving[f][k]) movers.push_back((*scan)[k]);
+    }
+    tbb::parallel_for(std::size_t{0}, at[f].size(), [&](std::size_t j) {
+      const auto [t, s] = at[f][j];  // one state per track and frame: disjoint outputs
+      const Eigen::Isometry3f T_box_lidar = (boxPose(s->box).inverse() * poses[f]).cast<float>();
+      const Eigen::Vector3f half = (s->box.size_lwh / 2.0).cast<float>() +
                                    Eigen::Vector3f::Constant(static_cast<float>(margin_m));
-      for (std::size_t k = 0; k < scans[f].size() && k < moving[f].size(); ++k) {
-        if (!moving[f][k]) continue;
-        const Eigen::Vector3f p = T_box_lidar * scans[f][k];
+      for (const Eigen::Vector3f& q : movers) {
+        const Eigen::Vector3f p = T_box_lidar * q;
         if ((p.cwiseAbs() - half).maxCoeff() > 0) continue;
         out[t].points.push_back(p);
-        out[t].frame.push_back(s.frame);
+        out[t].frame.push_back(s->frame);
       }
-    }
-  });
+    });
+  }
   return out;
 }
 
@@ -110,13 +121,14 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
 // The dense frame and per camera the dense and raw depth maps (and the truth, when present).
 struct FrameProducts {
   std::vector<Eigen::Vector3f> dense;
+  std::shared_ptr<const core::ScanPoints> raw;
   std::vector<cv::Mat> dense_depth, raw_depth, gt_depth;
 };
 
 }  // namespace
 
 DensifyStageResult runDensify(
-    const io::Sequence& seq, const std::vector<std::vector<Eigen::Vector3f>>& scans,
+    const io::Sequence& seq, const core::ScanSource& scans,
     const std::vector<Eigen::Isometry3d>& poses, const std::vector<Eigen::Vector3f>& map_points,
     const std::vector<uint16_t>& map_labels, const std::vector<uint8_t>& in_refined,
     const std::vector<std::vector<uint16_t>>& labels,
@@ -145,15 +157,16 @@ DensifyStageResult runDensify(
   const auto frame = [&](std::size_t i, FrameProducts& p) {
     // A frame the LiDAR branch skipped (empty or unreadable scan) has no raw points: its dense
     // frame is the map and the tracked objects at its pose.
-    const core::PointCloud raw = scans[i].empty() ? core::PointCloud{} : seq.scan(i);
+    const auto scan = scans.scan(i);
+    const core::PointCloud raw = scan->empty() ? core::PointCloud{} : seq.scan(i);
     const std::vector<float>& intensity =
-        raw.intensity.size() == scans[i].size() ? raw.intensity : std::vector<float>{};
+        raw.intensity.size() == scan->size() ? raw.intensity : std::vector<float>{};
     const auto objects = config.tracked_objects
                              ? placedObjects(tracks, clouds, poses[i], static_cast<int>(i))
                              : std::vector<densify::PlacedObject>{};
     densify::DenseFrame d = densify::densifyFrame(
-        tiles, poses[i], scans[i], intensity,
-        labels.size() > i ? labels[i] : std::vector<uint16_t>{}, objects, config.frame);
+        tiles, poses[i], *scan, intensity, labels.size() > i ? labels[i] : std::vector<uint16_t>{},
+        objects, config.frame);
     const std::string name = seq.frameName(i);
     if (config.write_scans) {
       core::PointCloud cloud;
@@ -170,9 +183,10 @@ DensifyStageResult runDensify(
       if (!gt) continue;
       p.gt_depth.push_back(*gt);
       p.dense_depth.push_back(depth);
-      p.raw_depth.push_back(densify::projectDepth(scans[i], cameras[c]));
+      p.raw_depth.push_back(densify::projectDepth(*scan, cameras[c]));
     }
     p.dense = std::move(d.points);
+    p.raw = scan;
   };
   // Frames in parallel batches; the scores are added in frame order (deterministic).
   constexpr std::size_t kBatch = 8;
@@ -184,8 +198,8 @@ DensifyStageResult runDensify(
     for (std::size_t i = b; i < e; ++i) {
       FrameProducts& p = products[i - b];
       r.dense_points += p.dense.size();
-      r.raw_points += scans[i].size();
-      density.addPoints(p.dense, scans[i]);
+      r.raw_points += p.raw->size();
+      density.addPoints(p.dense, *p.raw);
       for (std::size_t k = 0; k < p.gt_depth.size(); ++k) {
         dense_eval.add(p.gt_depth[k], p.dense_depth[k]);
         raw_eval.add(p.gt_depth[k], p.raw_depth[k]);

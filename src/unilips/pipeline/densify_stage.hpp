@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "unilips/core/scan_source.hpp"
 #include "unilips/eval/depth.hpp"
 #include "unilips/io/sequence.hpp"
 #include "unilips/outputs/boxes/tracker.hpp"
@@ -50,13 +51,15 @@ struct DensifyStageResult {
 // scans: deskewed, sensor frame; poses: refined T'; map_points / map_labels / in_refined: M with
 // its labels and the IWU's keep flag; labels / moving: the fusion stage's per-point outputs;
 // tracks: the boxes stage's (world frame; may be empty). Files go under out (dense/...).
-DensifyStageResult runDensify(
-    const io::Sequence& seq, const std::vector<std::vector<Eigen::Vector3f>>& scans,
-    const std::vector<Eigen::Isometry3d>& poses, const std::vector<Eigen::Vector3f>& map_points,
-    const std::vector<uint16_t>& map_labels, const std::vector<uint8_t>& in_refined,
-    const std::vector<std::vector<uint16_t>>& labels,
-    const std::vector<std::vector<uint8_t>>& moving, const std::vector<boxes::Track>& tracks,
-    const DensifyStageConfig& config, const std::filesystem::path& out,
-    const Progress& progress = {});
+DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& scans,
+                              const std::vector<Eigen::Isometry3d>& poses,
+                              const std::vector<Eigen::Vector3f>& map_points,
+                              const std::vector<uint16_t>& map_labels,
+                              const std::vector<uint8_t>& in_refined,
+                              const std::vector<std::vector<uint16_t>>& labels,
+                              const std::vector<std::vector<uint8_t>>& moving,
+                              const std::vector<boxes::Track>& tracks,
+                              const DensifyStageConfig& config, const std::filesystem::path& out,
+                              const Progress& progress = {});
 
 }  // namespace unilips::pipeline

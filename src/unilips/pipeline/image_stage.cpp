@@ -42,8 +42,7 @@ image::LiftResult liftFrame(const io::Sequence& seq, std::size_t frame,
   return image::lift(points, views, config.lifting);
 }
 
-ImageStageResult runImageStage(const io::Sequence& seq,
-                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
+ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const Progress& progress,
                                const std::filesystem::path& seg2d_dir) {
@@ -51,8 +50,7 @@ ImageStageResult runImageStage(const io::Sequence& seq,
   return runImageStage(seq, scans, T_world_scan, config, source.get(), progress, seg2d_dir);
 }
 
-ImageStageResult runImageStage(const io::Sequence& seq,
-                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
+ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const LabelSource* source,
                                const Progress& progress, const std::filesystem::path& seg2d_dir) {
@@ -79,7 +77,8 @@ ImageStageResult runImageStage(const io::Sequence& seq,
     }
     if (!any) ++r.frames_without_maps;
     static const std::vector<Eigen::Vector3f> kNoPoints;
-    const auto& points = i < scans.size() ? scans[i] : kNoPoints;
+    const auto scan = i < scans.size() ? scans.scan(i) : nullptr;
+    const auto& points = scan ? *scan : kNoPoints;
     if (points.empty() || !any) {
       r.lifted[i].assign(points.size(), 0);
       r.in_view[i].assign(points.size(), 0);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "unilips/core/scan_source.hpp"
 #include "unilips/eval/semantic.hpp"
 #include "unilips/image/lifting.hpp"
 #include "unilips/io/sequence.hpp"
@@ -50,15 +51,13 @@ Eigen::Isometry3d exposureFromScan(const io::Sequence& seq, std::size_t camera, 
 
 // seg2d_dir (optional): where maps computed here (the ensemble) are written as
 // <seg2d_dir>/<camera>/<frame>.png, SemanticKITTI ids.
-ImageStageResult runImageStage(const io::Sequence& seq,
-                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
+ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const Progress& progress = {},
                                const std::filesystem::path& seg2d_dir = {});
 // The same with a source made beforehand (makeLabelSource), e.g. to fail on a bad model before
 // the LiDAR branch runs; nullptr = stage skipped.
-ImageStageResult runImageStage(const io::Sequence& seq,
-                               const std::vector<std::vector<Eigen::Vector3f>>& scans,
+ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const LabelSource* source,
                                const Progress& progress = {},

@@ -86,8 +86,7 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq, const LidarB
 std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
                                          const std::vector<Eigen::Isometry3d>& poses,
                                          const dynamics::MosConfig& config,
-                                         const Progress& progress,
-                                         std::vector<std::vector<Eigen::Vector3f>>* deskewed) {
+                                         const Progress& progress, const ScanSink& sink) {
   struct Slot {
     core::PointCloud cloud;
     dynamics::RangeImage image;
@@ -97,7 +96,6 @@ std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
   std::deque<Slot> window;  // scans first..first + size - 1
   int first = 0;
   std::vector<std::vector<uint8_t>> flags(n);
-  if (deskewed) deskewed->assign(n, {});
   for (int i = 0; i < n; ++i) {
     // Slide: keep scans i - w .. i + w.
     while (first + static_cast<int>(window.size()) <= std::min(n - 1, i + w)) {
@@ -114,20 +112,25 @@ std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
     for (int k = first; k < first + static_cast<int>(window.size()); ++k)
       if (k != i) neighbours.push_back({&window[k - first].image, poses[k]});
     flags[i] = dynamics::segmentMoving(window[i - first].cloud, poses[i], neighbours, config);
-    if (deskewed) (*deskewed)[i] = window[i - first].cloud.xyz;
+    if (sink) sink(static_cast<std::size_t>(i), window[i - first].cloud.xyz);
     if (progress) progress("mos", i + 1, n);
   }
   return flags;
 }
 
 LidarBranchResult runLidarBranch(const io::Sequence& seq, const LidarBranchConfig& config,
-                                 const Progress& progress, bool keep_scans) {
+                                 const Progress& progress, bool keep_scans, const ScanSink& sink) {
   LidarBranchResult r;
   auto t0 = std::chrono::steady_clock::now();
   r.poses = runOdometry(seq, config, &r.frames_with_imu, progress);
   r.odometry_s = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
-  r.moving = runMos(seq, r.poses, config.mos, progress, keep_scans ? &r.deskewed : nullptr);
+  if (keep_scans) r.deskewed.assign(seq.numFrames(), {});
+  r.moving = runMos(seq, r.poses, config.mos, progress,
+                    [&](std::size_t i, const std::vector<Eigen::Vector3f>& points) {
+                      if (keep_scans) r.deskewed[i] = points;
+                      if (sink) sink(i, points);
+                    });
   r.mos_s = secondsSince(t0);
   return r;
 }

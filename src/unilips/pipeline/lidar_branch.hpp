@@ -45,14 +45,17 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq, const LidarB
                                            int* frames_with_imu = nullptr,
                                            const Progress& progress = {});
 
-// deskewed (optional) receives every scan's deskewed points, for the mapping stage.
-std::vector<std::vector<uint8_t>> runMos(
-    const io::Sequence& seq, const std::vector<Eigen::Isometry3d>& poses,
-    const dynamics::MosConfig& config, const Progress& progress = {},
-    std::vector<std::vector<Eigen::Vector3f>>* deskewed = nullptr);
+// Receives every scan's deskewed points in frame order (the later stages read them).
+using ScanSink = std::function<void(std::size_t frame, const std::vector<Eigen::Vector3f>& points)>;
 
-// keep_scans: fill result.deskewed (all scans in memory; the mapping stage needs them).
+std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
+                                         const std::vector<Eigen::Isometry3d>& poses,
+                                         const dynamics::MosConfig& config,
+                                         const Progress& progress = {}, const ScanSink& sink = {});
+
+// keep_scans: fill result.deskewed (all scans in memory); sink: or hand each scan over.
 LidarBranchResult runLidarBranch(const io::Sequence& seq, const LidarBranchConfig& config,
-                                 const Progress& progress = {}, bool keep_scans = false);
+                                 const Progress& progress = {}, bool keep_scans = false,
+                                 const ScanSink& sink = {});
 
 }  // namespace unilips::pipeline

@@ -12,6 +12,7 @@
 #include "unilips/pipeline/metrics.hpp"
 #include "unilips/pipeline/run_outputs.hpp"
 #include "unilips/pipeline/run_yaml.hpp"
+#include "unilips/pipeline/scan_store.hpp"
 #include "unilips/pipeline/stage_state.hpp"
 
 namespace unilips::pipeline {
@@ -60,6 +61,21 @@ std::array<uint64_t, 6> stageKeys(const fs::path& input, const io::Sequence& seq
 
 fs::path statePath(const fs::path& dir, Stage stage) {
   return dir / "state" / (std::string(kStages[stage]) + ".bin");
+}
+
+// Every scan of the store in memory (for the stages that do not read scan by scan yet).
+std::vector<core::ScanPoints> allScans(const ScanStore& store) {
+  std::vector<core::ScanPoints> all(store.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = *store.scan(i);
+  return all;
+}
+
+// Whether dir/state holds a stage checkpoint.
+bool hasCheckpoint(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* stage : kStages)
+    if (fs::exists(dir / "state" / (std::string(stage) + ".bin"), ec)) return true;
+  return false;
 }
 
 // A folder `unilips run` may work in: empty, or holding a run's checkpoints or run.yaml.
@@ -124,7 +140,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     ~OnFailure() {
       std::error_code ec;
       if (done) return;
-      if (fresh && (!fs::exists(dir / "state", ec) || fs::is_empty(dir / "state", ec)))
+      if (fresh && !hasCheckpoint(dir))
         fs::remove_all(dir, ec);
       else if (fs::exists(dir, ec))
         spdlog::warn("{}: finished stages kept; run the same command again to resume",
@@ -156,11 +172,12 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   };
 
   LidarBranchResult lidar;
-  std::vector<std::vector<Eigen::Vector3f>> scans;  // deskewed, sensor frame
+  ScanStore scans(tmp / "state" / "scans.tmp");  // deskewed, sensor frame; removed at the end
   if (!skipped(kLidar, loadLidarState(statePath(tmp, kLidar), keys[kLidar], lidar))) {
     begin(kLidar, {"poses/odometry.txt", "mos_init"});
-    lidar = runLidarBranch(*seq, config.lidar, progress, true);
-    scans = std::move(lidar.deskewed);
+    lidar =
+        runLidarBranch(*seq, config.lidar, progress, false,
+                       [&](std::size_t, const core::ScanPoints& points) { scans.append(points); });
     writeLidarOutputs(tmp, *seq, lidar);
     stamp.metrics = lidarBranchMetrics(*seq, lidar);
     finish(kLidar, lidarLogLines(input, *seq, lidar));
@@ -168,10 +185,9 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   }
   // Resumed after the LiDAR branch: the deskewed scans again from the log and the poses.
   const auto needScans = [&] {
-    if (!scans.empty()) return;
-    scans.resize(n);
+    if (scans.size() == n) return;
     for (std::size_t i = 0; i < n; ++i) {
-      scans[i] = deskewedScan(*seq, i, lidar.poses).xyz;
+      scans.append(deskewedScan(*seq, i, lidar.poses).xyz);
       if (progress) progress("deskew", static_cast<int>(i + 1), static_cast<int>(n));
     }
   };
@@ -183,7 +199,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     if (progress) progress("mapping", 0, 1);
     MappingStageConfig mapping_config = config.mapping;
     mapping_config.use_imu = mapping_config.use_imu && config.lidar.use_imu;
-    mapped = runMapping(*seq, scans, lidar.moving, lidar.poses, mapping_config);
+    mapped = runMapping(*seq, allScans(scans), lidar.moving, lidar.poses, mapping_config);
     if (progress) progress("mapping", 1, 1);
     writeMappingOutputs(tmp, mapped);
     addMappingMetrics(*seq, mapped, stamp.metrics);
@@ -208,8 +224,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   if (!skipped(kFusion, loadFusionState(statePath(tmp, kFusion), keys[kFusion], fused))) {
     begin(kFusion, {"labels", "mos", "map/refined.ply"});
     needScans();
-    fused = runFusion(*seq, scans, T_world_scan, mapped.map, lifted, config.fusion, config.mapping,
-                      progress);
+    fused = runFusion(*seq, allScans(scans), T_world_scan, mapped.map, lifted, config.fusion,
+                      config.mapping, progress);
     writeFusionOutputs(tmp, *seq, mapped.map, fused);
     addFusionMetrics(fused, stamp.metrics);
     finish(kFusion, fusionLogLines(fused));
@@ -239,6 +255,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     saveStampOnly(statePath(tmp, kDensify), stamp);
   }
 
+  // A report of the earlier outputs would no longer show this run's.
+  if (!summary.stages_run.empty()) fs::remove_all(tmp / "report");
   summary.metrics_json = metricsJson(stamp.metrics);
   io::writeTextAtomic(tmp / "metrics.json", summary.metrics_json);
   const auto list = [](const std::vector<std::string>& v) {
@@ -250,6 +268,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
                               list(summary.stages_run), list(summary.stages_skipped)));
   io::writeTextAtomic(tmp / "run.yaml", runYaml(input, config));
   if (fs::exists(out)) fs::remove_all(out);
+  scans.remove();
   fs::rename(tmp, out);
   guard.done = true;
   return summary;

@@ -10,6 +10,7 @@
 #include "unilips/core/labels.hpp"
 #include "unilips/io/error.hpp"
 #include "unilips/io/sequence.hpp"
+#include "unilips/report/report.hpp"
 
 namespace unilips::app {
 namespace fs = std::filesystem;
@@ -92,7 +93,17 @@ void printSummary(const std::string& metrics_json) {
          {"80-150", "depth.mae_80_150"},
          {"150-250", "depth.mae_150_250"},
          {"raw 0-80", "depth.raw_mae_0_80"},
-         {"density x", "depth.density_ratio"}}},
+         {"raw 80-150", "depth.raw_mae_80_150"},
+         {"raw 150-250", "depth.raw_mae_150_250"}}},
+       {"dense depth RMSE m",
+        {{"0-80", "depth.rmse_0_80"},
+         {"80-150", "depth.rmse_80_150"},
+         {"150-250", "depth.rmse_150_250"}}},
+       {"density x raw",
+        {{"all", "depth.density_ratio"},
+         {"0-80", "depth.density_ratio_0_80"},
+         {"80-150", "depth.density_ratio_80_150"},
+         {"150-250", "depth.density_ratio_150_250"}}},
        {"runtime s",
         {{"odometry", "runtime.odometry_s"},
          {"f_mos", "runtime.mos_init_s"},
@@ -126,8 +137,13 @@ int runRun(const fs::path& input, const fs::path& out, const pipeline::RunConfig
   for (const char* sub :
        {"poses", "mos_init", "map", "seg2d", "lifted", "labels", "mos", "boxes", "dense"})
     if (fs::exists(out / sub)) written.push_back(std::string(sub) + "/");
-  fmt::print("wrote {} ({} frames): {}, metrics.json, log.txt, run.yaml\n", out.string(), s.frames,
-             fmt::join(written, ", "));
+  fmt::print("wrote {} ({} frames): {}, metrics.json, log.txt, run.yaml, state/\n", out.string(),
+             s.frames, fmt::join(written, ", "));
+  if (!s.stages_skipped.empty())
+    fmt::print("  up to date, kept from the earlier run: {}\n  run now: {}\n",
+               fmt::join(s.stages_skipped, ", "),
+               s.stages_run.empty() ? std::string("none")
+                                    : fmt::format("{}", fmt::join(s.stages_run, ", ")));
   printSummary(s.metrics_json);
   return 0;
 }
@@ -146,7 +162,17 @@ int runDemo(const fs::path& out, int frames) {
   // The dense scans of 100 frames take 1.2 GB; the demo writes the depth maps only.
   run.densify.write_scans = false;
   fmt::print("\nunilips demo: running the pipeline into {}\n", (out / "run").string());
-  return runRun(drive, out / "run", run);
+  const int rc = runRun(drive, out / "run", run);
+  if (rc != 0) return rc;
+  return runReport(out / "run", drive, out / "run" / "report");
+}
+
+int runReport(const fs::path& run_dir, const fs::path& input, const fs::path& report_dir) {
+  const report::ReportResult r = report::writeReport(run_dir, input, report_dir);
+  fmt::print("\nreport: {} ({} pictures of frame {}, {:.1f} s): {}\n", r.index.string(),
+             r.pictures.size(), r.frame, r.seconds, fmt::join(r.pictures, ", "));
+  for (const auto& why : r.skipped) fmt::print("  left out: {}\n", why);
+  return 0;
 }
 
 }  // namespace unilips::app

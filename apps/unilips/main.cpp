@@ -118,7 +118,21 @@ int main(int argc, char** argv) {
       "--no-occlusion-mask", [&](int64_t) { run_config.image.lifting.occlusion_mask = false; },
       "Lift labels onto every projected point, hidden ones included");
   run->add_flag("--overwrite", run_config.overwrite,
-                "Replace OUT if it is an earlier run's output");
+                "Recompute every stage (default: resume a killed run or bring OUT up to date, "
+                "keeping the stages whose input and settings are unchanged)");
+
+  bool run_report = false;
+  run->add_flag("--report", run_report,
+                "Also write the pictures and index page of the run into OUT/report");
+
+  std::string report_run, report_input, report_out;
+  auto* report = app.add_subcommand(
+      "report",
+      "Pictures of a finished run and an index page: the map by class with boxes and tracks, a "
+      "scan next to the ground truth, dense next to raw depth, IoU per class");
+  report->add_option("--run", report_run, "A `unilips run` output folder")->required();
+  report->add_option("--input", report_input, "The log it read (default: the input in run.yaml)");
+  report->add_option("--out", report_out, "Report folder (default: RUN/report)");
 
   std::string demo_out = "unilips_demo";
   int demo_frames = 100;
@@ -157,7 +171,16 @@ int main(int argc, char** argv) {
     }
     if (*info) return app::runInfo(info_dir);
     if (*demo) return app::runDemo(demo_out, demo_frames);
-    if (*run) return app::runRun(run_input, run_out, run_config);
+    if (*report)
+      return app::runReport(report_run, report_input,
+                            report_out.empty() ? std::filesystem::path(report_run) / "report"
+                                               : std::filesystem::path(report_out));
+    if (*run) {
+      const int rc = app::runRun(run_input, run_out, run_config);
+      return rc != 0 || !run_report
+                 ? rc
+                 : app::runReport(run_out, run_input, std::filesystem::path(run_out) / "report");
+    }
     if (*eval) {
       eval_options.poses_file = eval_poses;
       return app::runEval(eval_pred, eval_gt, eval_options, eval_out);

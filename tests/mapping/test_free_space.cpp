@@ -38,7 +38,7 @@ TEST(FreeSpace, RemovesWhatScansSawThroughKeepsWallAndGround) {
   const std::size_t car_points = map.points.size() - static_points;
   mapping::FreeSpaceConfig cfg;
   cfg.scan_stride = 1;
-  const auto r = mapping::removeSeenThrough(map, scans, poses, cfg);
+  const auto r = mapping::removeSeenThrough(map, core::BorrowedScans(scans), poses, cfg);
   EXPECT_EQ(map.points.size(), static_points);  // exactly the car is gone
   EXPECT_EQ(r.removed, car_points);
   for (const auto& p : map.points) EXPECT_NE(p.x(), 10.f);

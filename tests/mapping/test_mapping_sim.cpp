@@ -157,7 +157,7 @@ TEST(MappingSim, ClosedLoopWithOdometryAsIs) {
   std::printf("f_pose: %.1f ms/frame over %zu frames, path %.1f m\n",
               1e3 * d.odometry_s / d.scans.size(), d.scans.size(),
               eval::evaluateOdometry(d.odometry, d.truth).path_length_m);
-  const auto r = mapping::refine(d.scans, d.moving, d.odometry);
+  const auto r = mapping::refine(core::BorrowedScans(d.scans), d.moving, d.odometry);
   report("f_map on f_pose", d.odometry, r, d);
   ASSERT_EQ(r.T_world_scan.size(), d.scans.size());
   expectLoopsCorrect(r, d);
@@ -174,7 +174,7 @@ TEST(MappingSim, ClosedLoopWithInjectedYawDrift) {
   for (const bool scan_to_map : {false, true}) {
     mapping::MappingConfig cfg;
     cfg.scan_to_map = scan_to_map;
-    const auto r = mapping::refine(d.scans, d.moving, drifted, cfg);
+    const auto r = mapping::refine(core::BorrowedScans(d.scans), d.moving, drifted, cfg);
     report(scan_to_map ? "f_map (scan-to-map + graph) on drifted f_pose"
                        : "f_map (graph only) on drifted f_pose",
            drifted, r, d);
@@ -195,7 +195,7 @@ TEST(MappingSim, StaticMapOfTheKeyframes) {
     poses.push_back(d.truth[i]);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const auto map = mapping::buildStaticMap(scans, moving, poses, 0.1);
+  const auto map = mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, 0.1);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::size_t in, multi = 0;
   in = 0;
@@ -224,8 +224,8 @@ TEST(MappingSim, ImuPriorRemovesAHeadingJumpWithoutLoops) {
   mapping::MappingConfig cfg;
   cfg.loop.loop_radius_m = 0;  // no loop candidates
   mapping::InertialPrior inertial{&d.imu, d.T_lidar_imu, &d.frame_times};
-  const auto r = mapping::refine(d.scans, d.moving, jumped, cfg, inertial);
-  const auto plain = mapping::refine(d.scans, d.moving, jumped, cfg);
+  const auto r = mapping::refine(core::BorrowedScans(d.scans), d.moving, jumped, cfg, inertial);
+  const auto plain = mapping::refine(core::BorrowedScans(d.scans), d.moving, jumped, cfg);
   std::printf(
       "IMU residuals: %d; end point with the jump %.3f m, graph without IMU %.3f m, with "
       "%.3f m; ATE %.3f -> %.3f m\n",
@@ -242,7 +242,7 @@ TEST(MappingSim, ImuPriorRemovesAHeadingJumpWithoutLoops) {
 // own around the loop; the loop closure and the graph must take most of it out.
 TEST(MappingSim, LoopClosureReducesNaturalDriftOfDegradedOdometry) {
   const Drive& d = loopDrive();
-  const auto r = mapping::refine(d.scans_degraded, d.moving, d.odometry_degraded);
+  const auto r = mapping::refine(core::BorrowedScans(d.scans_degraded), d.moving, d.odometry_degraded);
   report("f_map on degraded f_pose", d.odometry_degraded, r, d);
   ASSERT_FALSE(r.loops.empty());
   for (const auto& l : r.loops) {  // the degraded keyframes register a little less exactly

@@ -28,7 +28,7 @@ TEST(StaticMap, HandBuiltThreeScans) {
       {local(1, B), local(1, C), local(1, D)},
       {local(2, C), local(2, A), local(2, D)}};
   std::vector<std::vector<uint8_t>> moving = {{0, 1, 0}, {0, 1, 1}, {0, 0, 1}};
-  const auto map = mapping::buildStaticMap(scans, moving, poses, 0.1);
+  const auto map = mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, 0.1);
   ASSERT_EQ(map.points.size(), 3u);
   ASSERT_EQ(map.observed_by.size(), 3u);
   // First-seen order: A (scan 0), B (scan 1), C (scan 2).
@@ -50,7 +50,7 @@ TEST(StaticMap, OnePointPerVoxelOfADenseCloud) {
   std::vector<std::vector<uint8_t>> moving(4);  // empty = all static
   std::vector<Eigen::Isometry3d> poses(4, Eigen::Isometry3d::Identity());
   const double voxel = 0.1;
-  const auto map = mapping::buildStaticMap(scans, moving, poses, voxel);
+  const auto map = mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, voxel);
   // 20 x 20 x 10 voxels, all hit; each point is the centroid of its voxel's points, so it lies
   // in that voxel and well inside it.
   EXPECT_EQ(map.points.size(), 4000u);
@@ -73,7 +73,9 @@ TEST(StaticMap, OnePointPerVoxelOfADenseCloud) {
     ASSERT_FALSE(obs.empty());
     EXPECT_TRUE(std::is_sorted(obs.begin(), obs.end()));
   }
-  EXPECT_THROW(mapping::buildStaticMap(scans, moving, poses, 0.0), std::invalid_argument);
+  EXPECT_THROW(mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, 0.0),
+               std::invalid_argument);
   moving.pop_back();
-  EXPECT_THROW(mapping::buildStaticMap(scans, moving, poses, voxel), std::invalid_argument);
+  EXPECT_THROW(mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, voxel),
+               std::invalid_argument);
 }

@@ -35,4 +35,17 @@ class InMemoryScans final : public ScanSource {
   std::vector<ScanPoints> scans_;
 };
 
+// Scans held elsewhere (no copy; the vector must outlive the source).
+class BorrowedScans final : public ScanSource {
+ public:
+  explicit BorrowedScans(const std::vector<ScanPoints>& scans) : scans_(scans) {}
+  std::size_t size() const override { return scans_.size(); }
+  std::shared_ptr<const ScanPoints> scan(std::size_t i) const override {
+    return {std::shared_ptr<const ScanPoints>{}, &scans_.at(i)};
+  }
+
+ private:
+  const std::vector<ScanPoints>& scans_;
+};
+
 }  // namespace unilips::core

@@ -43,13 +43,12 @@ std::vector<uint8_t> groundPoints(const std::vector<Eigen::Vector3f>& pts,
 
 }  // namespace
 
-FreeSpaceResult removeSeenThrough(StaticMap& map,
-                                  const std::vector<std::vector<Eigen::Vector3f>>& scans,
+FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
                                   const std::vector<Eigen::Isometry3d>& poses,
                                   const FreeSpaceConfig& c) {
   FreeSpaceResult result;
   const std::size_t n = map.points.size();
-  if (n == 0 || scans.empty()) return result;
+  if (n == 0 || scans.size() == 0) return result;
   const std::vector<uint8_t> ground = groundPoints(map.points, c);
   std::vector<uint16_t> conflicts(n, 0);
   dynamics::RangeImageConfig ric;
@@ -58,7 +57,7 @@ FreeSpaceResult removeSeenThrough(StaticMap& map,
   const float lo = c.min_range_m * c.min_range_m, hi = c.max_range_m * c.max_range_m;
   for (std::size_t s = 0; s < scans.size(); s += std::max(1, c.scan_stride)) {
     core::PointCloud cloud;
-    cloud.xyz = scans[s];
+    cloud.xyz = *scans.scan(s);
     const dynamics::RangeImage image = dynamics::buildRangeImage(cloud, ric);
     const Eigen::Isometry3f T_scan_world = poses[s].inverse().cast<float>();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "unilips/core/scan_source.hpp"
 #include "unilips/mapping/static_map.hpp"
 
 namespace unilips::mapping {
@@ -28,8 +29,7 @@ struct FreeSpaceResult {
 };
 
 // scans: deskewed sensor-frame points; poses: T_world_scan. Removes points from `map` in place.
-FreeSpaceResult removeSeenThrough(StaticMap& map,
-                                  const std::vector<std::vector<Eigen::Vector3f>>& scans,
+FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
                                   const std::vector<Eigen::Isometry3d>& poses,
                                   const FreeSpaceConfig& config = {});
 

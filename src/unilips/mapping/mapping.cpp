@@ -109,16 +109,12 @@ std::vector<int> selectKeyframes(const std::vector<Eigen::Isometry3d>& poses,
   return kf;
 }
 
-MappingResult refine(const std::vector<std::vector<Eigen::Vector3f>>& scans,
-                     const std::vector<std::vector<uint8_t>>& moving,
+MappingResult refine(const core::ScanSource& scans, const std::vector<std::vector<uint8_t>>& moving,
                      const std::vector<Eigen::Isometry3d>& T_world_scan_odometry,
                      const MappingConfig& config, const InertialPrior& inertial) {
   const auto t_total = Clock::now();
   if (moving.size() != scans.size() || T_world_scan_odometry.size() != scans.size())
     throw std::invalid_argument("mapping::refine: scans, moving flags and poses differ in size");
-  for (std::size_t i = 0; i < scans.size(); ++i)
-    if (!moving[i].empty() && moving[i].size() != scans[i].size())
-      throw std::invalid_argument("mapping::refine: moving flags differ in size from their scan");
   MappingResult result;
   result.T_world_scan = T_world_scan_odometry;
   if (scans.size() < 2) return result;
@@ -128,7 +124,10 @@ MappingResult refine(const std::vector<std::vector<Eigen::Vector3f>>& scans,
   std::vector<Keyframe> kfs(result.keyframes.size());
   for (std::size_t k = 0; k < kfs.size(); ++k) {
     const int i = result.keyframes[k];
-    kfs[k] = makeKeyframe(i, scans[i], moving[i], T_world_scan_odometry[i], config.registration);
+    const auto scan = scans.scan(i);
+    if (!moving[i].empty() && moving[i].size() != scan->size())
+      throw std::invalid_argument("mapping::refine: moving flags differ in size from their scan");
+    kfs[k] = makeKeyframe(i, *scan, moving[i], T_world_scan_odometry[i], config.registration);
   }
   result.timings.keyframes_s = since(t0);
 

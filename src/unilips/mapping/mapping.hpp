@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "unilips/core/imu.hpp"
+#include "unilips/core/scan_source.hpp"
 #include "unilips/mapping/keyframe.hpp"
 #include "unilips/mapping/loop_closure.hpp"
 #include "unilips/mapping/pose_graph.hpp"
@@ -91,8 +92,7 @@ struct InertialPrior {
 // scans: deskewed points in the sensor frame at the frame time; moving: f_mos flags, same sizes
 // (non-zero = moving, excluded; an empty vector = all static); T_world_scan_odometry: f_pose.
 // Throws std::invalid_argument on mismatched sizes.
-MappingResult refine(const std::vector<std::vector<Eigen::Vector3f>>& scans,
-                     const std::vector<std::vector<uint8_t>>& moving,
+MappingResult refine(const core::ScanSource& scans, const std::vector<std::vector<uint8_t>>& moving,
                      const std::vector<Eigen::Isometry3d>& T_world_scan_odometry,
                      const MappingConfig& config = {}, const InertialPrior& inertial = {});
 

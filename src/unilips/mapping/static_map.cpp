@@ -17,7 +17,7 @@ struct Cell {
 
 }  // namespace
 
-StaticMap buildStaticMap(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+StaticMap buildStaticMap(const core::ScanSource& scans,
                          const std::vector<std::vector<uint8_t>>& moving,
                          const std::vector<Eigen::Isometry3d>& poses, double voxel_m) {
   if (!(voxel_m > 0)) throw std::invalid_argument("buildStaticMap: voxel_m must be positive");
@@ -27,12 +27,13 @@ StaticMap buildStaticMap(const std::vector<std::vector<Eigen::Vector3f>>& scans,
   std::unordered_map<core::Voxel, std::size_t, core::VoxelHash> index;
   std::vector<Cell> cells;  // in first-seen order, so the output is deterministic
   for (std::size_t s = 0; s < scans.size(); ++s) {
-    if (!moving[s].empty() && moving[s].size() != scans[s].size())
+    const auto scan = scans.scan(s);
+    if (!moving[s].empty() && moving[s].size() != scan->size())
       throw std::invalid_argument("buildStaticMap: moving flags differ in size from their scan");
     const Eigen::Isometry3d& T = poses[s];
-    for (std::size_t i = 0; i < scans[s].size(); ++i) {
+    for (std::size_t i = 0; i < scan->size(); ++i) {
       if (!moving[s].empty() && moving[s][i]) continue;
-      const Eigen::Vector3d p = T * scans[s][i].cast<double>();
+      const Eigen::Vector3d p = T * (*scan)[i].cast<double>();
       const core::Voxel v((p * inv).array().floor().cast<int>());
       const auto [it, inserted] = index.try_emplace(v, cells.size());
       if (inserted) cells.emplace_back();

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "unilips/core/scan_source.hpp"
+
 namespace unilips::mapping {
 
 struct StaticMap {
@@ -16,7 +18,7 @@ struct StaticMap {
 // (non-zero = moving, excluded), same sizes as scans (an empty flag vector = all static);
 // poses: T_world_scan per scan. voxel_m: map resolution, finer than the 0.2 m propagation
 // radius. Throws std::invalid_argument on mismatched sizes or voxel_m <= 0.
-StaticMap buildStaticMap(const std::vector<std::vector<Eigen::Vector3f>>& scans,
+StaticMap buildStaticMap(const core::ScanSource& scans,
                          const std::vector<std::vector<uint8_t>>& moving,
                          const std::vector<Eigen::Isometry3d>& poses, double voxel_m = 0.1);
 

@@ -6,8 +6,7 @@
 #include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
-eval::MapScores scoreMap(const io::Sequence& seq,
-                         const std::vector<std::vector<Eigen::Vector3f>>& scans,
+eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
                          const std::vector<Eigen::Isometry3d>& poses,
                          const std::vector<Eigen::Vector3f>& map_points,
                          const MappingStageConfig& config, bool& has_labels,
@@ -16,15 +15,16 @@ eval::MapScores scoreMap(const io::Sequence& seq,
   std::vector<uint8_t> gt_dynamic;
   has_labels = false;
   for (std::size_t i = 0; i < scans.size(); ++i) {
-    if (scans[i].empty()) continue;  // a skipped frame: its labels cannot be checked
+    const auto scan = scans.scan(i);
+    if (scan->empty()) continue;  // a skipped frame: its labels cannot be checked
     const auto labels = seq.labels(i);
-    if (!labels || labels->size() != scans[i].size()) continue;
+    if (!labels || labels->size() != scan->size()) continue;
     has_labels = true;
     const Eigen::Isometry3f T = poses[i].cast<float>();
-    for (std::size_t k = 0; k < scans[i].size(); k += config.eval_point_stride) {
+    for (std::size_t k = 0; k < scan->size(); k += config.eval_point_stride) {
       const uint16_t sem = core::semanticOf((*labels)[k]);
       if (sem == core::label::kUnlabeled || sem == core::label::kOutlier) continue;
-      gt_points.push_back(T * scans[i][k]);
+      gt_points.push_back(T * (*scan)[k]);
       gt_dynamic.push_back(core::isMoving(sem));
       if (core::isMovable(sem) && !core::isMoving(sem)) parked.push_back(gt_points.back());
     }
@@ -37,8 +37,17 @@ eval::MapScores scoreMap(const io::Sequence& seq,
   return eval::evaluateDynamicMap(gt_points, gt_dynamic, map_points, config.eval_min_dis_m);
 }
 
-MappingStageResult runMapping(const io::Sequence& seq,
-                              const std::vector<std::vector<Eigen::Vector3f>>& scans,
+eval::MapScores scoreMap(const io::Sequence& seq,
+                         const std::vector<std::vector<Eigen::Vector3f>>& scans,
+                         const std::vector<Eigen::Isometry3d>& poses,
+                         const std::vector<Eigen::Vector3f>& map_points,
+                         const MappingStageConfig& config, bool& has_labels,
+                         double& parked_kept_pct) {
+  return scoreMap(seq, core::BorrowedScans(scans), poses, map_points, config, has_labels,
+                  parked_kept_pct);
+}
+
+MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& scans,
                               const std::vector<std::vector<uint8_t>>& moving,
                               const std::vector<Eigen::Isometry3d>& poses,
                               const MappingStageConfig& config) {

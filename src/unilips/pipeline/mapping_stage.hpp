@@ -35,8 +35,7 @@ struct MappingStageResult {
 };
 
 // scans: deskewed sensor-frame points per frame; moving: f_mos flags; poses: f_pose.
-MappingStageResult runMapping(const io::Sequence& seq,
-                              const std::vector<std::vector<Eigen::Vector3f>>& scans,
+MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& scans,
                               const std::vector<std::vector<uint8_t>>& moving,
                               const std::vector<Eigen::Isometry3d>& poses,
                               const MappingStageConfig& config = {});
@@ -45,6 +44,12 @@ MappingStageResult runMapping(const io::Sequence& seq,
 // the world by the poses, is static or dynamic by its ground-truth label, and kept when the map
 // has a point within eval_min_dis_m. has_labels: false when the log has no per-point labels;
 // parked_kept_pct: SA over the parked (movable, static) vehicles.
+eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
+                         const std::vector<Eigen::Isometry3d>& poses,
+                         const std::vector<Eigen::Vector3f>& map_points,
+                         const MappingStageConfig& config, bool& has_labels,
+                         double& parked_kept_pct);
+// The same over scans held in memory.
 eval::MapScores scoreMap(const io::Sequence& seq,
                          const std::vector<std::vector<Eigen::Vector3f>>& scans,
                          const std::vector<Eigen::Isometry3d>& poses,

@@ -199,7 +199,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     if (progress) progress("mapping", 0, 1);
     MappingStageConfig mapping_config = config.mapping;
     mapping_config.use_imu = mapping_config.use_imu && config.lidar.use_imu;
-    mapped = runMapping(*seq, allScans(scans), lidar.moving, lidar.poses, mapping_config);
+    mapped = runMapping(*seq, scans, lidar.moving, lidar.poses, mapping_config);
     if (progress) progress("mapping", 1, 1);
     writeMappingOutputs(tmp, mapped);
     addMappingMetrics(*seq, mapped, stamp.metrics);

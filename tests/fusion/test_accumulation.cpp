@@ -86,15 +86,23 @@ TEST(LabelAccumulator, DeterministicAcrossThreads) {
   const MapIndex index(map, 0.2f);
   AccumulationConfig one;
   one.num_threads = 1;
-  LabelAccumulator a(index, map.size(), one), b(index, map.size());
+  LabelAccumulator a(index, map.size(), one), b(index, map.size()), c(index, map.size());
+  // c: the same votes from matches found beforehand with a larger radius (the fusion stage).
+  const ScanMatches matches = matchScan(index, scan, Eigen::Isometry3f::Identity(), 1.f);
   for (int s = 0; s < 3; ++s) {
     a.addScan(scan, Eigen::Isometry3d::Identity(), labels);
     b.addScan(scan, Eigen::Isometry3d::Identity(), labels);
+    c.addScan(scan, labels, matches);
   }
   ASSERT_GT(a.associated(), 0u);
   EXPECT_EQ(a.associated(), b.associated());
+  EXPECT_EQ(a.associated(), c.associated());
   for (std::size_t i = 0; i < map.size(); ++i) {
     EXPECT_EQ(a.counts()[i].label, b.counts()[i].label);
     EXPECT_EQ(a.counts()[i].count, b.counts()[i].count);
+    EXPECT_EQ(a.counts()[i].label, c.counts()[i].label);
+    EXPECT_EQ(a.counts()[i].count, c.counts()[i].count);
   }
+  const ScanMatches narrow = matchScan(index, scan, Eigen::Isometry3f::Identity(), 0.1f);
+  EXPECT_THROW(c.addScan(scan, labels, narrow), std::invalid_argument);
 }

@@ -107,6 +107,34 @@ TEST(Iwu, UpdatesPerMapPointOrPerScanPoint) {
   EXPECT_EQ(b.lastScan().in + b.lastScan().out, 3u);
 }
 
+// Matches found beforehand (the fusion stage's shared search, here with a larger radius) give
+// bit-identical probabilities, for both update rules.
+TEST(Iwu, PrecomputedMatchesGiveTheSameUpdates) {
+  std::vector<Eigen::Vector3f> map, scan;
+  for (int i = 0; i < 400; ++i) map.emplace_back(5.f + 0.05f * (i % 20), 0.1f * (i / 20), 0.f);
+  for (int j = 0; j < 900; ++j) scan.emplace_back(4.f + 0.03f * (j % 60), 0.13f * (j / 60), 0.1f);
+  const MapIndex index(map);
+  std::vector<LabelCounts> counts(map.size());
+  for (std::size_t i = 0; i < map.size(); ++i) counts[i] = votes(static_cast<int>(i % 3), 2);
+  for (const bool per_map : {true, false}) {
+    IwuConfig c;
+    c.one_update_per_map_point_per_scan = per_map;
+    StaticProbability a(map, index, counts, c), b(map, index, counts, c);
+    const Eigen::Isometry3d T = at(0.3, -0.2, 0);
+    const ScanMatches m =
+        matchScan(index, scan, T.cast<float>(), StaticProbability::searchRadius(c) + 1.f);
+    for (int s = 0; s < 3; ++s) {
+      a.addScan(scan, T);
+      b.addScan(scan, T, m);
+    }
+    EXPECT_EQ(a.probability(), b.probability());
+    EXPECT_EQ(a.lastScan().in, b.lastScan().in);
+    EXPECT_EQ(a.lastScan().out, b.lastScan().out);
+    const ScanMatches narrow = matchScan(index, scan, T.cast<float>(), 0.3f);
+    EXPECT_THROW(b.addScan(scan, T, narrow), std::invalid_argument);
+  }
+}
+
 namespace unilips::fusion {
 namespace {
 

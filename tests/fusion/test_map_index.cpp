@@ -123,3 +123,61 @@ TEST(MapIndex, EmptyInvalidAndGridAccess) {
   }
   EXPECT_EQ(total, pts.size());
 }
+
+// nearestTwo() equals nearest() over all points and over the flagged subset (a subset index),
+// for radii below, at and above the cell size, with ties.
+TEST(MapIndex, NearestTwoMatchesTwoNearestQueries) {
+  auto pts = randomCloud(20000, 5.f, 6);
+  for (int i = 0; i < 200; ++i) pts.push_back(pts[static_cast<std::size_t>(37 * i)]);  // ties
+  std::vector<uint8_t> flags(pts.size());
+  std::mt19937 rng(7);
+  for (auto& f : flags) f = rng() % 4 != 0;
+  std::vector<Eigen::Vector3f> sub_pts;
+  std::vector<int> sub_to_all;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (flags[i]) sub_pts.push_back(pts[i]), sub_to_all.push_back(static_cast<int>(i));
+  const MapIndex index(pts, 0.3f), sub(sub_pts, 0.3f);
+  auto queries = randomCloud(500, 5.5f, 8);
+  for (int i = 0; i < 50; ++i) queries.push_back(pts[static_cast<std::size_t>(53 * i)]);
+  for (const float r : {0.f, 0.05f, 0.15f, 0.2f, 0.3f, 0.7f})
+    for (const auto& q : queries) {
+      float d_all = -1.f, d_sub = -1.f;
+      const int all = index.nearest(q, r, &d_all);
+      const int s = sub.nearest(q, r, &d_sub);
+      {
+        const MapIndex::NearestTwo got = index.nearestTwo(q, r, flags);
+        ASSERT_EQ(got.all, all) << "r " << r;
+        ASSERT_EQ(got.sub, s < 0 ? -1 : sub_to_all[static_cast<std::size_t>(s)]) << "r " << r;
+        if (all >= 0) {
+          EXPECT_EQ(got.all_d2, d_all);
+        }
+        if (s >= 0) {
+          EXPECT_EQ(got.sub_d2, d_sub);
+        }
+      }
+    }
+  EXPECT_THROW(index.nearestTwo(queries[0], 0.2f, {1, 0}), std::invalid_argument);
+  EXPECT_EQ(index.nearestTwo(queries[0], std::numeric_limits<float>::quiet_NaN(), flags).all, -1);
+}
+
+// matchScan() is nearest() of every scan point moved by the pose; within() narrows the radius.
+TEST(MapIndex, MatchScanIsNearestPerPoint) {
+  const auto pts = randomCloud(20000, 5.f, 9);
+  auto scan = randomCloud(3000, 5.f, 10);
+  scan[3].y() = std::numeric_limits<float>::quiet_NaN();
+  Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+  T.rotate(Eigen::AngleAxisf(0.3f, Eigen::Vector3f::UnitZ()));
+  T.translation() = Eigen::Vector3f(0.2f, -0.1f, 0.05f);
+  const MapIndex index(pts, 0.3f);
+  const unilips::fusion::ScanMatches m = unilips::fusion::matchScan(index, scan, T, 1.f);
+  ASSERT_EQ(m.match.size(), scan.size());
+  EXPECT_EQ(m.radius_m, 1.f);
+  for (std::size_t j = 0; j < scan.size(); ++j) {
+    float d2 = 0.f;
+    ASSERT_EQ(m.match[j].index, index.nearest(T * scan[j], 1.f, &d2)) << j;
+    EXPECT_EQ(m.match[j].distance_sq, m.match[j].index >= 0 ? d2 : 0.f);
+    for (const float r : {0.f, 0.1f, 0.2f, 1.f})
+      ASSERT_EQ(m.within(j, r), index.nearest(T * scan[j], r));
+  }
+  EXPECT_EQ(m.match[3].index, -1);
+}

@@ -85,3 +85,18 @@ TEST(MovingObjects, LabelsTakeMovingTwins) {
 
 }  // namespace
 }  // namespace unilips::outputs
+
+namespace unilips::outputs {
+namespace {
+
+// The candidate flags alone: three candidates within 1 m move, a fourth far away does not.
+TEST(MovingObjects, FromCandidates) {
+  const std::vector<Eigen::Vector3f> scan = {
+      {0, 0, 0}, {0.5f, 0, 0}, {0, 0.5f, 0}, {9, 9, 0}, {0.2f, 0.2f, 0}};
+  const std::vector<uint8_t> candidate = {1, 1, 1, 1, 0};
+  EXPECT_EQ(movingFromCandidates(scan, candidate), (std::vector<uint8_t>{1, 1, 1, 0, 0}));
+  EXPECT_THROW(movingFromCandidates(scan, {1, 0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace unilips::outputs

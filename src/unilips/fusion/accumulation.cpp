@@ -79,6 +79,21 @@ void LabelAccumulator::addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
   }
 }
 
+void LabelAccumulator::addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
+                               const std::vector<uint16_t>& labels, const ScanMatches& matches) {
+  const auto radius = static_cast<float>(config_.max_correspondence_m);
+  if (labels.size() != scan_sensor.size() || matches.match.size() != scan_sensor.size() ||
+      !(matches.radius_m >= radius))
+    throw std::invalid_argument("LabelAccumulator::addScan: labels, scan and matches differ");
+  for (std::size_t j = 0; j < scan_sensor.size(); ++j) {
+    if (isNoLabel(labels[j])) continue;
+    const int m = matches.within(j, radius);
+    if (m < 0) continue;
+    counts_[static_cast<std::size_t>(m)].add(labels[j]);
+    ++associated_;
+  }
+}
+
 std::vector<uint16_t> LabelAccumulator::labels() const {
   std::vector<uint16_t> out(counts_.size());
   for (std::size_t i = 0; i < counts_.size(); ++i) out[i] = counts_[i].best();

@@ -59,6 +59,11 @@ class LabelAccumulator {
   // Throws std::invalid_argument when labels.size() != scan_sensor.size().
   void addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
                const Eigen::Isometry3d& T_world_scan, const std::vector<uint16_t>& labels);
+  // The same with the scan's nearest map points found beforehand (matchScan over this index,
+  // with the scan's pose and a radius of at least max_correspondence_m): the same counts.
+  // Throws std::invalid_argument on mismatched sizes or a smaller radius.
+  void addScan(const std::vector<Eigen::Vector3f>& scan_sensor, const std::vector<uint16_t>& labels,
+               const ScanMatches& matches);
 
   const std::vector<LabelCounts>& counts() const { return counts_; }
   // Per map point LabelCounts::best() (0 = never labelled).

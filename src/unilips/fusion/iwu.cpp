@@ -61,27 +61,37 @@ void StaticProbability::update(std::size_t i, bool in, double r_star) {
   ++(in ? stats_.in : stats_.out);
 }
 
+float StaticProbability::searchRadius(const IwuConfig& config) {
+  return static_cast<float>(std::max(config.else_search_m, config.correspondence_m));
+}
+
 void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
                                 const Eigen::Isometry3d& T_world_scan) {
-  stats_ = {};
-  const Eigen::Isometry3f T = T_world_scan.cast<float>();
-  const auto corr = static_cast<float>(config_.correspondence_m);
-  const float corr2 = corr * corr;
-  const auto search = static_cast<float>(std::max(config_.else_search_m, config_.correspondence_m));
-  std::vector<Match> match(scan.size());
+  ScanMatches matches;
   tbb::task_arena arena(config_.num_threads > 0 ? config_.num_threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.size(), 2048),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t j = r.begin(); j != r.end(); ++j) {
-                          if (!scan[j].allFinite()) continue;
-                          const Eigen::Vector3f q = T * scan[j];
-                          Match& m = match[j];
-                          m.map = index_.nearest(q, search, &m.d2);
-                          m.in = m.map >= 0 && m.d2 <= corr2;
-                        }
-                      });
+    matches = matchScan(index_, scan, T_world_scan.cast<float>(), searchRadius(config_));
   });
+  addScan(scan, T_world_scan, matches);
+}
+
+void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
+                                const Eigen::Isometry3d& T_world_scan, const ScanMatches& matches) {
+  const float search = searchRadius(config_);
+  if (matches.match.size() != scan.size() || !(matches.radius_m >= search))
+    throw std::invalid_argument("StaticProbability::addScan: matches of another scan or radius");
+  stats_ = {};
+  const auto corr = static_cast<float>(config_.correspondence_m);
+  const float corr2 = corr * corr;
+  std::vector<Match> match(scan.size());
+  for (std::size_t j = 0; j < scan.size(); ++j) {
+    Match& m = match[j];
+    m.map = matches.within(j, search);
+    if (m.map < 0) continue;
+    m.d2 = matches.match[j].distance_sq;
+    m.in = m.d2 <= corr2;
+  }
+  tbb::task_arena arena(config_.num_threads > 0 ? config_.num_threads : tbb::task_arena::automatic);
   // The updates, in scan-point order; rep_ marks the map points updated by this scan.
   std::vector<std::size_t> touched;
   for (std::size_t j = 0; j < scan.size(); ++j) {

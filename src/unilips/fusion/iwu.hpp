@@ -83,6 +83,13 @@ class StaticProbability {
   // One f_IWU step with scan s_t: sensor-frame (deskewed) points and T_world_scan.
   void addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
                const Eigen::Isometry3d& T_world_scan);
+  // The same with the scan's nearest map points found beforehand (matchScan over this index
+  // with the scan's pose and a radius of at least searchRadius(config)): the same update.
+  // Throws std::invalid_argument on mismatched sizes or a smaller radius.
+  void addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
+               const Eigen::Isometry3d& T_world_scan, const ScanMatches& matches);
+  // The nearest-map-point search radius of an update: max(else_search_m, correspondence_m), m.
+  static float searchRadius(const IwuConfig& config);
 
   const std::vector<float>& probability() const { return p_; }
   std::vector<uint8_t> isStatic() const;                       // P >= tau_s (1) per map point

@@ -73,12 +73,14 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
   tbb::parallel_sort(keyed.begin(), keyed.end());
   sorted_.resize(points.size());
   original_.resize(points.size());
+  packed_.resize(points.size());
   // The gather is independent per slot (and touches fresh memory: in parallel); the cell
   // boundaries follow in one sequential pass over the keys.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const auto& r) {
     for (std::size_t s = r.begin(); s != r.end(); ++s) {
       original_[s] = keyed[s].second;
       sorted_[s] = points[static_cast<std::size_t>(keyed[s].second)];
+      packed_[s] = {sorted_[s].x(), sorted_[s].y(), sorted_[s].z(), keyed[s].second};
     }
   });
   for (std::size_t s = 0; s < keyed.size(); ++s)
@@ -95,30 +97,30 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
   std::size_t table_size = 16;
   while (table_size < 2 * cell_key_.size()) table_size *= 2;
   table_mask_ = table_size - 1;
-  table_key_.assign(table_size, kEmpty);
-  table_cell_.assign(table_size, -1);
+  table_.assign(table_size, Slot{kEmpty, 0, 0});
   for (std::size_t c = 0; c < cell_key_.size(); ++c) {
     uint64_t h = mix(cell_key_[c]) & table_mask_;
-    while (table_key_[h] != kEmpty) h = (h + 1) & table_mask_;
-    table_key_[h] = cell_key_[c];
-    table_cell_[h] = static_cast<int>(c);
+    while (table_[h].key != kEmpty) h = (h + 1) & table_mask_;
+    table_[h] = Slot{cell_key_[c], cell_begin_[c], cell_begin_[c + 1]};
   }
 }
 
-int MapIndex::findCell(int64_t x, int64_t y, int64_t z) const {
-  if (x < lo_[0] || x > hi_[0] || y < lo_[1] || y > hi_[1] || z < lo_[2] || z > hi_[2]) return -1;
+MapIndex::Range MapIndex::findCell(int64_t x, int64_t y, int64_t z) const {
+  if (x < lo_[0] || x > hi_[0] || y < lo_[1] || y > hi_[1] || z < lo_[2] || z > hi_[2]) return {};
   const uint64_t key = pack(x, y, z);
   for (uint64_t h = mix(key) & table_mask_;; h = (h + 1) & table_mask_) {
-    if (table_key_[h] == key) return table_cell_[h];
-    if (table_key_[h] == kEmpty) return -1;
+    const Slot& slot = table_[h];  // key and slot range in one cache line
+    if (slot.key == key) return {slot.begin, slot.end};
+    if (slot.key == kEmpty) return {};
   }
 }
 
-void MapIndex::scanCell(int cell, const Eigen::Vector3f& p, int& best, float& best_d2) const {
-  for (uint32_t s = cell_begin_[cell]; s < cell_begin_[cell + 1]; ++s) {
-    const float d2 = (sorted_[s] - p).squaredNorm();
-    if (d2 < best_d2 || (d2 == best_d2 && (best < 0 || original_[s] < best))) {
-      best = original_[s];
+void MapIndex::scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const {
+  for (uint32_t s = cell.begin; s < cell.end; ++s) {
+    const float d2 = packed_[s].distanceSq(p);
+    const int i = packed_[s].index;
+    if (d2 < best_d2 || (d2 == best_d2 && (best < 0 || i < best))) {
+      best = i;
       best_d2 = d2;
     }
   }
@@ -146,9 +148,44 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
     }
     return d2;
   };
+  int64_t k_first = k_min;
+  if (k_min == 0) {
+    // p's own cell, then the 26 around it nearest first, each while it may hold a better or
+    // tied point (most searches end here: the next shell is a whole cell away).
+    scanCell(findCell(c[0], c[1], c[2]), p, best, best_d2);
+    float gap2[3][3];  // per axis, offset -1 / 0 / +1: squared gap to that cell row, m^2
+    for (int a = 0; a < 3; ++a)
+      for (int d = -1; d <= 1; ++d) {
+        const int64_t q[3] = {a == 0 ? c[0] + d : c[0], a == 1 ? c[1] + d : c[1],
+                              a == 2 ? c[2] + d : c[2]};
+        gap2[a][d + 1] = boxDist2(q);  // the other two axes add 0: p lies in their row
+      }
+    struct Near {
+      float d2;
+      int dx, dy, dz;
+    };
+    Near around[26];
+    int count = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if ((dx == 0 && dy == 0 && dz == 0) || c[0] + dx < lo_[0] || c[0] + dx > hi_[0] ||
+              c[1] + dy < lo_[1] || c[1] + dy > hi_[1] || c[2] + dz < lo_[2] || c[2] + dz > hi_[2])
+            continue;
+          const Near n{gap2[0][dx + 1] + gap2[1][dy + 1] + gap2[2][dz + 1], dx, dy, dz};
+          if (n.d2 > best_d2) continue;
+          int k = count++;  // insertion sort by gap
+          for (; k > 0 && around[k - 1].d2 > n.d2; --k) around[k] = around[k - 1];
+          around[k] = n;
+        }
+    for (int k = 0; k < count && around[k].d2 <= best_d2; ++k)
+      scanCell(findCell(c[0] + around[k].dx, c[1] + around[k].dy, c[2] + around[k].dz), p, best,
+               best_d2);
+    k_first = 2;
+  }
   // Chebyshev shells of cells around p's cell; shell k holds only points farther than
   // (k - 1) * cell_m, so the search stops once that exceeds the best distance.
-  for (int64_t k = k_min; k <= k_max; ++k) {
+  for (int64_t k = k_first; k <= k_max; ++k) {
     if (k >= 2) {
       const float gap = static_cast<float>(k - 1) * cell_m_ - eps;
       if (gap > 0.f && gap * gap > best_d2) break;
@@ -164,8 +201,7 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
           if (dz < z0) continue;
           const int64_t q[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
           if (boxDist2(q) > best_d2) continue;
-          const int cell = findCell(q[0], q[1], q[2]);
-          if (cell >= 0) scanCell(cell, p, best, best_d2);
+          scanCell(findCell(q[0], q[1], q[2]), p, best, best_d2);
         }
       }
   }
@@ -185,12 +221,76 @@ void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out
   for (int64_t x = lo[0]; x <= hi[0]; ++x)
     for (int64_t y = lo[1]; y <= hi[1]; ++y)
       for (int64_t z = lo[2]; z <= hi[2]; ++z) {
-        const int cell = findCell(x, y, z);
-        if (cell < 0) continue;
-        for (uint32_t s = cell_begin_[cell]; s < cell_begin_[cell + 1]; ++s)
-          if ((sorted_[s] - p).squaredNorm() <= r2) out.push_back(original_[s]);
+        const Range cell = findCell(x, y, z);
+        for (uint32_t s = cell.begin; s < cell.end; ++s)
+          if (packed_[s].distanceSq(p) <= r2) out.push_back(packed_[s].index);
       }
   std::sort(out.begin(), out.end());
+}
+
+MapIndex::NearestTwo MapIndex::nearestTwo(const Eigen::Vector3f& p, float r_m,
+                                          const std::vector<uint8_t>& flags) const {
+  NearestTwo out;
+  if (original_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return out;
+  if (flags.size() != packed_.size())
+    throw std::invalid_argument("MapIndex::nearestTwo: one flag per point expected");
+  const float eps = 1e-4f * cell_m_, r2 = r_m * r_m;
+  int64_t lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(lo_[a], cellCoord(p[a] - r_m - eps, inv_cell_));
+    hi[a] = std::min(hi_[a], cellCoord(p[a] + r_m + eps, inv_cell_));
+    if (lo[a] > hi[a]) return out;
+  }
+  // Per axis and cell offset the gap from p to the cell, slightly underestimated, m^2.
+  auto gap2 = [&](int a, int64_t q) {
+    const float l = static_cast<float>(q) * cell_m_;
+    const float d = std::max(0.f, std::max(l - p[a], p[a] - (l + cell_m_)) - eps);
+    return d * d;
+  };
+  // The cells within r_m, nearest first (at most 3 per axis when r_m <= cell_m; larger radii
+  // take them in grid order), each visited while it may still hold a better or tied point.
+  struct Near {
+    float d2;
+    int64_t x, y, z;
+  };
+  Near cells[27];
+  int count = 0;
+  const bool sorted = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) <= 27;
+  float all_d2 = r2, sub_d2 = r2;  // as nearest(): a point at exactly r_m is accepted
+  auto visit = [&](const Near& c) {
+    if (c.d2 > sub_d2) return;  // sub_d2 >= all_d2: nothing there can improve either
+    const Range cell = findCell(c.x, c.y, c.z);
+    for (uint32_t s = cell.begin; s < cell.end; ++s) {
+      const float d2 = packed_[s].distanceSq(p);
+      if (d2 > r2) continue;
+      const int i = packed_[s].index;
+      if (d2 < all_d2 || (d2 == all_d2 && (out.all < 0 || i < out.all))) {
+        out.all = i;
+        all_d2 = d2;
+      }
+      if (flags[static_cast<std::size_t>(i)] &&
+          (d2 < sub_d2 || (d2 == sub_d2 && (out.sub < 0 || i < out.sub)))) {
+        out.sub = i;
+        sub_d2 = d2;
+      }
+    }
+  };
+  for (int64_t x = lo[0]; x <= hi[0]; ++x)
+    for (int64_t y = lo[1]; y <= hi[1]; ++y)
+      for (int64_t z = lo[2]; z <= hi[2]; ++z) {
+        const Near c{gap2(0, x) + gap2(1, y) + gap2(2, z), x, y, z};
+        if (!sorted) {
+          visit(c);
+        } else if (c.d2 <= r2) {
+          int k = count++;  // insertion sort by gap
+          for (; k > 0 && cells[k - 1].d2 > c.d2; --k) cells[k] = cells[k - 1];
+          cells[k] = c;
+        }
+      }
+  for (int k = 0; k < count && cells[k].d2 <= sub_d2; ++k) visit(cells[k]);
+  if (out.all >= 0) out.all_d2 = all_d2;
+  if (out.sub >= 0) out.sub_d2 = sub_d2;
+  return out;
 }
 
 int64_t MapIndex::keyOffset(int dx, int dy, int dz) {
@@ -205,9 +305,26 @@ void MapIndex::neighbourCells(std::size_t cell,
   for (int64_t dx = -1; dx <= 1; ++dx)
     for (int64_t dy = -1; dy <= 1; ++dy)
       for (int64_t dz = -1; dz <= 1; ++dz) {
-        const int c = findCell(x + dx, y + dy, z + dz);
-        if (c >= 0) out.emplace_back(cell_begin_[c], cell_begin_[c + 1]);
+        const Range c = findCell(x + dx, y + dy, z + dz);
+        if (c.begin < c.end) out.emplace_back(c.begin, c.end);
       }
+}
+
+ScanMatches matchScan(const MapIndex& map, const std::vector<Eigen::Vector3f>& scan_sensor,
+                      const Eigen::Isometry3f& T_world_scan, float radius_m) {
+  ScanMatches out;
+  out.radius_m = radius_m;
+  out.match.resize(scan_sensor.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan_sensor.size(), 2048),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t j = r.begin(); j != r.end(); ++j) {
+                        ScanMatches::Match& m = out.match[j];
+                        m.index =
+                            map.nearest(T_world_scan * scan_sensor[j], radius_m, &m.distance_sq);
+                        if (m.index < 0) m.distance_sq = 0.f;
+                      }
+                    });
+  return out;
 }
 
 }  // namespace unilips::fusion

@@ -4,7 +4,7 @@
 // sorted arrays, and an open-addressing hash table finds a cell from its integer coordinates.
 // Every query is exact (equal to brute force, ties broken by the smaller point index); the grid
 // only decides which points are looked at. Queries are fastest for radii up to about cell_m.
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -29,6 +29,17 @@ class MapIndex {
   // All point indices within r_m (distance <= r_m) of p, ascending. `out` is cleared first.
   void radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const;
 
+  // Two nearest queries in one walk over the cells within r_m of p: the nearest point within
+  // r_m (distance <= r_m) of all points, and of the subset flagged in `flags` (one per point,
+  // input order, non-zero = in the subset). Each equals nearest(p, r_m) over its set, indices
+  // of this index, ties to the smaller index; -1 if none. Squared distances in m^2.
+  struct NearestTwo {
+    int all = -1, sub = -1;
+    float all_d2 = 0.f, sub_d2 = 0.f;
+  };
+  NearestTwo nearestTwo(const Eigen::Vector3f& p, float r_m,
+                        const std::vector<uint8_t>& flags) const;
+
   // Grid access for batch queries (Algorithm 1 walks cell by cell). Slots index the points in
   // cell order: sortedPoints()[s] is input point sortedToOriginal()[s].
   std::size_t numCells() const { return cell_key_.size(); }
@@ -46,20 +57,60 @@ class MapIndex {
   const std::vector<int>& sortedToOriginal() const { return original_; }
 
  private:
-  // Cell index of integer cell coordinates, -1 when the cell is empty or out of range.
-  int findCell(int64_t x, int64_t y, int64_t z) const;
-  void scanCell(int cell, const Eigen::Vector3f& p, int& best, float& best_d2) const;
+  struct Range {
+    uint32_t begin = 0, end = 0;  // slots of a cell, empty when begin == end
+  };
+  // Slot range of the cell at integer cell coordinates, empty when the cell is empty or out
+  // of range.
+  Range findCell(int64_t x, int64_t y, int64_t z) const;
+  void scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const;
 
   float cell_m_, inv_cell_;
   std::vector<Eigen::Vector3f> sorted_;  // points in cell order
   std::vector<int> original_;            // slot -> input index
-  std::vector<uint64_t> cell_key_;       // per cell: packed coordinates, ascending
-  std::vector<uint32_t> cell_begin_;     // per cell: first slot; one extra entry = size()
-  std::vector<uint64_t> table_key_;      // open addressing, power-of-two size
-  std::vector<int> table_cell_;
+  // The queries read one 16-byte record per slot: the point and its input index.
+  struct Packed {
+    float x, y, z;
+    int32_t index;
+    // Squared distance to p, m^2, computed as (point - p).squaredNorm() is.
+    float distanceSq(const Eigen::Vector3f& p) const {
+      return (Eigen::Map<const Eigen::Vector3f>(&x) - p).squaredNorm();
+    }
+  };
+  std::vector<Packed> packed_;
+  std::vector<uint64_t> cell_key_;    // per cell: packed coordinates, ascending
+  std::vector<uint32_t> cell_begin_;  // per cell: first slot; one extra entry = size()
+  struct Slot {
+    uint64_t key;         // packed cell coordinates, all ones = free
+    uint32_t begin, end;  // the cell's slots (16-byte table entries, four per cache line)
+  };
+  std::vector<Slot> table_;  // open addressing, power-of-two size
   uint64_t table_mask_ = 0;
   // Occupied cell bounds (empty index: lo > hi).
   int64_t lo_[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi_[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
 };
+
+// The nearest map point of every point of a scan, found once and shared by the stages that
+// read the same scan against the same map (accumulation, f_IWU, the per-scan outputs).
+struct ScanMatches {
+  struct Match {
+    int index = -1;           // nearest map point within radius_m, -1 = none
+    float distance_sq = 0.f;  // its squared distance, m^2 (0 where none)
+  };
+  float radius_m = 0.f;      // the search radius, m (+infinity: nearest at any distance)
+  std::vector<Match> match;  // per scan point
+
+  // The nearest map point within r_m <= radius_m of scan point j, -1 if none: the nearest
+  // within radius_m when it lies within r_m, i.e. exactly MapIndex::nearest(p, r_m).
+  int within(std::size_t j, float r_m) const {
+    const Match& m = match[j];
+    return m.index >= 0 && m.distance_sq <= r_m * r_m ? m.index : -1;
+  }
+};
+
+// MapIndex::nearest(T_world_scan * p, radius_m) of every scan point p (sensor frame; the pose is
+// applied in float, as every reader of a scan does), in parallel.
+ScanMatches matchScan(const MapIndex& map, const std::vector<Eigen::Vector3f>& scan_sensor,
+                      const Eigen::Isometry3f& T_world_scan, float radius_m);
 
 }  // namespace unilips::fusion

@@ -48,6 +48,14 @@ std::vector<uint8_t> movingObjects(const std::vector<Eigen::Vector3f>& scan_sens
   std::vector<uint8_t> candidate(scan_sensor.size(), 0);
   for (std::size_t k = 0; k < scan_sensor.size(); ++k)
     candidate[k] = refined_map.nearest(T * scan_sensor[k], gap) < 0;
+  return movingFromCandidates(scan_sensor, candidate, config);
+}
+
+std::vector<uint8_t> movingFromCandidates(const std::vector<Eigen::Vector3f>& scan_sensor,
+                                          const std::vector<uint8_t>& candidate,
+                                          const MovingObjectsConfig& config) {
+  if (candidate.size() != scan_sensor.size())
+    throw std::invalid_argument("movingFromCandidates: sizes differ");
   const Subset c = subset(scan_sensor, candidate);
   std::vector<uint8_t> moving(scan_sensor.size(), 0);
   const auto r = static_cast<float>(config.neighbour_radius_m);

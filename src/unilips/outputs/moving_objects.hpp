@@ -33,6 +33,12 @@ std::vector<uint8_t> movingObjects(const std::vector<Eigen::Vector3f>& scan_sens
                                    const fusion::MapIndex& refined_map,
                                    const MovingObjectsConfig& config = {});
 
+// The second half of movingObjects: per point moving (1) when it is a candidate (non-zero in
+// `candidate`) with at least min_neighbours other candidates within neighbour_radius_m.
+std::vector<uint8_t> movingFromCandidates(const std::vector<Eigen::Vector3f>& scan_sensor,
+                                          const std::vector<uint8_t>& candidate,
+                                          const MovingObjectsConfig& config = {});
+
 // Writes moving-* ids into `labels` (SemanticKITTI ids, one per point) for the moving points, by
 // the rule above. scan_sensor gives the neighbourhoods.
 void labelMovingPoints(const std::vector<Eigen::Vector3f>& scan_sensor,

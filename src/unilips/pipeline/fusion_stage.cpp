@@ -1,6 +1,7 @@
 #include "unilips/pipeline/fusion_stage.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -37,12 +38,38 @@ FusionStageResult runFusion(const io::Sequence& seq,
   const std::size_t n = scans.size();
   r.has_semantics = image.ran;
   const fusion::MapIndex index(map.points);
+  constexpr std::size_t kBatch = 8;  // frames per parallel batch (progress between batches)
+  const auto inBatches = [&](const char* stage, const auto& perFrame) {
+    for (std::size_t b = 0; b < n; b += kBatch) {
+      if (progress) progress(stage, static_cast<int>(b), static_cast<int>(n));
+      tbb::parallel_for(b, std::min(n, b + kBatch), perFrame);
+    }
+    if (progress) progress(stage, static_cast<int>(n), static_cast<int>(n));
+  };
+
+  // Every scan point's nearest point of M, found once for the accumulation, f_IWU and the
+  // per-scan outputs (each takes the match within its own radius; counted in the IWU time).
+  auto t0 = Clock::now();
+  const float match_radius_m =
+      std::max({fusion::StaticProbability::searchRadius(config.iwu),
+                static_cast<float>(config.accumulation.max_correspondence_m),
+                static_cast<float>(config.semantics.correspondence_m),
+                static_cast<float>(config.moving.no_correspondence_m)});
+  std::vector<fusion::ScanMatches> matches(n);
+  tbb::task_arena arena(config.iwu.num_threads > 0 ? config.iwu.num_threads
+                                                   : tbb::task_arena::automatic);
+  arena.execute([&] {
+    inBatches("matching", [&](std::size_t i) {
+      matches[i] = fusion::matchScan(index, scans[i], poses[i].cast<float>(), match_radius_m);
+    });
+  });
+  const double match_s = secondsSince(t0);
 
   // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
-  auto t0 = Clock::now();
+  t0 = Clock::now();
   fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
   if (r.has_semantics && config.accumulate)
-    for (std::size_t i = 0; i < n; ++i) accumulator.addScan(scans[i], poses[i], image.lifted[i]);
+    for (std::size_t i = 0; i < n; ++i) accumulator.addScan(scans[i], image.lifted[i], matches[i]);
   r.map_labels = accumulator.labels();
   r.accumulate_s = secondsSince(t0);
 
@@ -57,7 +84,7 @@ FusionStageResult runFusion(const io::Sequence& seq,
   fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
   for (std::size_t i = 0; i < n; ++i) {
     if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
-    iwu.addScan(scans[i], poses[i]);
+    iwu.addScan(scans[i], poses[i], matches[i]);
   }
   if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
   r.static_probability = iwu.probability();
@@ -68,45 +95,39 @@ FusionStageResult runFusion(const io::Sequence& seq,
   fusion::dropShortLivedMovable(r.map_labels, observations, config.drop_movable_max_observations,
                                 r.in_refined);
   std::vector<Eigen::Vector3f> refined_points;
-  std::vector<uint16_t> refined_labels;
   for (std::size_t m = 0; m < map.points.size(); ++m)
-    if (r.in_refined[m]) {
-      refined_points.push_back(map.points[m]);
-      refined_labels.push_back(r.map_labels[m]);
-    }
+    if (r.in_refined[m]) refined_points.push_back(map.points[m]);
   r.refined_points = refined_points.size();
-  r.iwu_s = secondsSince(t0);
+  r.iwu_s = match_s + secondsSince(t0);
 
-  // Outputs per scan (§3.4), scored against the truth when the log has labels.
+  // Outputs per scan (§3.4), scored against the truth when the log has labels. M_refined is
+  // read through M's index and the matches, its points flagged (its labels are theirs in M).
   t0 = Clock::now();
-  const fusion::MapIndex refined(refined_points);
+  const bool from_map = r.has_semantics && config.accumulate;
+  const std::vector<uint16_t> no_labels;
   r.labels.resize(n);
   r.moving.resize(n);
   std::vector<std::vector<uint16_t>> propagated(n);
-  // Frames are independent: in parallel (the map indices are read-only), in batches so that
-  // progress is reported from this thread.
+  // Frames are independent: in parallel (the map index is read-only).
   const auto frameOutputs = [&](std::size_t i) {
-    // Per-scan semantics: read off the propagated map M (before the IWU) and off M_refined.
-    propagated[i].assign(scans[i].size(), 0);
-    r.labels[i].assign(scans[i].size(), 0);
-    if (r.has_semantics && !config.accumulate) {
-      propagated[i] = r.labels[i] = image.lifted[i];  // ablation: the scan's own labels
+    outputs::MapReadout read = outputs::readOffMaps(
+        scans[i], poses[i], index, matches[i], r.in_refined, from_map ? &r.map_labels : nullptr,
+        from_map ? image.lifted[i] : no_labels, config.semantics,
+        config.moving.no_correspondence_m);
+    fusion::ScanMatches().match.swap(matches[i].match);  // no longer needed: free it
+    if (from_map) {  // per-scan semantics: off the propagated map M and off M_refined
+      propagated[i] = std::move(read.propagated);
+      r.labels[i] = std::move(read.refined);
     } else if (r.has_semantics) {
-      propagated[i] = outputs::scanSemantics(scans[i], poses[i], index, r.map_labels,
-                                             image.lifted[i], config.semantics)
-                          .labels;
-      r.labels[i] = outputs::scanSemantics(scans[i], poses[i], refined, refined_labels,
-                                           image.lifted[i], config.semantics)
-                        .labels;
+      propagated[i] = r.labels[i] = image.lifted[i];  // ablation: the scan's own labels
+    } else {
+      propagated[i].assign(scans[i].size(), 0);
+      r.labels[i].assign(scans[i].size(), 0);
     }
-    r.moving[i] = outputs::movingObjects(scans[i], poses[i], refined, config.moving);
+    r.moving[i] = outputs::movingFromCandidates(scans[i], read.candidate, config.moving);
     outputs::labelMovingPoints(scans[i], r.moving[i], r.labels[i], config.moving);
   };
-  constexpr std::size_t kBatch = 8;
-  for (std::size_t b = 0; b < n; b += kBatch) {
-    if (progress) progress("outputs", static_cast<int>(b), static_cast<int>(n));
-    tbb::parallel_for(b, std::min(n, b + kBatch), frameOutputs);
-  }
+  inBatches("outputs", frameOutputs);
   r.outputs_s = secondsSince(t0);
   for (std::size_t i = 0; i < n; ++i) {
     if (scans[i].empty()) continue;  // a skipped frame: its labels cannot be checked
@@ -119,7 +140,6 @@ FusionStageResult runFusion(const io::Sequence& seq,
     }
     r.mos.addFlags(r.moving[i], *gt);
   }
-  if (progress) progress("outputs", static_cast<int>(n), static_cast<int>(n));
   r.map_scores =
       scoreMap(seq, scans, poses, refined_points, scoring, r.has_map_scores, r.parked_kept_pct);
   return r;

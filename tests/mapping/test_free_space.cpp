@@ -27,13 +27,13 @@ TEST(FreeSpace, RemovesWhatScansSawThroughKeepsWallAndGround) {
   mapping::StaticMap map;
   for (const auto& p : wallScan()) {
     map.points.push_back(p);
-    map.observed_by.push_back({0, 1, 2, 3});
+    map.observations.push_back(4);
   }
   const std::size_t static_points = map.points.size();
   for (float y = -1; y <= 1; y += 0.1f)
     for (float z = -1.2f; z <= 0; z += 0.1f) {
       map.points.emplace_back(10.f, y, z);
-      map.observed_by.push_back({0});
+      map.observations.push_back(1);
     }
   const std::size_t car_points = map.points.size() - static_points;
   mapping::FreeSpaceConfig cfg;

@@ -200,13 +200,13 @@ TEST(MappingSim, StaticMapOfTheKeyframes) {
   std::size_t in, multi = 0;
   in = 0;
   for (const auto& s : scans) in += s.size();
-  for (const auto& o : map.observed_by) multi += o.size() > 1;
+  for (const uint32_t o : map.observations) multi += o > 1;
   std::printf(
       "static map: %zu scans, %zu points -> %zu map points (%.0f %% seen by > 1 scan), %.2f s\n",
       scans.size(), in, map.points.size(), 100.0 * multi / map.points.size(), s);
   EXPECT_GT(map.points.size(), 10000u);
   EXPECT_LT(map.points.size(), in);
-  for (const auto& o : map.observed_by) ASSERT_FALSE(o.empty());
+  for (const uint32_t o : map.observations) ASSERT_GE(o, 1u);
 }
 
 // The inertial prior alone (no loop closure): f_pose loses 1.5 deg of heading at one frame (as
@@ -242,7 +242,8 @@ TEST(MappingSim, ImuPriorRemovesAHeadingJumpWithoutLoops) {
 // own around the loop; the loop closure and the graph must take most of it out.
 TEST(MappingSim, LoopClosureReducesNaturalDriftOfDegradedOdometry) {
   const Drive& d = loopDrive();
-  const auto r = mapping::refine(core::BorrowedScans(d.scans_degraded), d.moving, d.odometry_degraded);
+  const auto r =
+      mapping::refine(core::BorrowedScans(d.scans_degraded), d.moving, d.odometry_degraded);
   report("f_map on degraded f_pose", d.odometry_degraded, r, d);
   ASSERT_FALSE(r.loops.empty());
   for (const auto& l : r.loops) {  // the degraded keyframes register a little less exactly

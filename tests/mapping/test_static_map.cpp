@@ -30,15 +30,15 @@ TEST(StaticMap, HandBuiltThreeScans) {
   std::vector<std::vector<uint8_t>> moving = {{0, 1, 0}, {0, 1, 1}, {0, 0, 1}};
   const auto map = mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, 0.1);
   ASSERT_EQ(map.points.size(), 3u);
-  ASSERT_EQ(map.observed_by.size(), 3u);
+  ASSERT_EQ(map.observations.size(), 3u);
   // First-seen order: A (scan 0), B (scan 1), C (scan 2).
   EXPECT_NEAR((map.points[0].cast<double>() - (A + Eigen::Vector3d(0.02 / 3, 0, 0))).norm(), 0,
               1e-4);  // centroid of A, A + 2 cm, A
   EXPECT_NEAR((map.points[1].cast<double>() - B).norm(), 0, 1e-4);
   EXPECT_NEAR((map.points[2].cast<double>() - C).norm(), 0, 1e-4);
-  EXPECT_EQ(map.observed_by[0], (std::vector<uint32_t>{0, 2}));
-  EXPECT_EQ(map.observed_by[1], (std::vector<uint32_t>{1}));
-  EXPECT_EQ(map.observed_by[2], (std::vector<uint32_t>{2}));
+  EXPECT_EQ(map.observations[0], 2u);  // scans 0 and 2
+  EXPECT_EQ(map.observations[1], 1u);
+  EXPECT_EQ(map.observations[2], 1u);
 }
 
 TEST(StaticMap, OnePointPerVoxelOfADenseCloud) {
@@ -69,9 +69,9 @@ TEST(StaticMap, OnePointPerVoxelOfADenseCloud) {
     min_nn = std::min(min_nn, std::sqrt(static_cast<double>(nn.back().distance_sq)));
   }
   EXPECT_GT(min_nn, 0.5 * voxel);
-  for (const auto& obs : map.observed_by) {
-    ASSERT_FALSE(obs.empty());
-    EXPECT_TRUE(std::is_sorted(obs.begin(), obs.end()));
+  for (const uint32_t obs : map.observations) {
+    ASSERT_GE(obs, 1u);
+    ASSERT_LE(obs, scans.size());
   }
   EXPECT_THROW(mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, 0.0),
                std::invalid_argument);

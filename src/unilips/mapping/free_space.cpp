@@ -74,14 +74,14 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
   StaticMap kept;
   for (std::size_t i = 0; i < n; ++i) {
     if (!ground[i]) ++result.tested;
-    const auto observed = static_cast<float>(map.observed_by[i].size());
+    const auto observed = static_cast<float>(map.observations[i]);
     if (conflicts[i] >= c.min_conflicts &&
         conflicts[i] * std::max(1, c.scan_stride) >= c.conflict_ratio * observed) {
       ++result.removed;
       continue;
     }
     kept.points.push_back(map.points[i]);
-    kept.observed_by.push_back(std::move(map.observed_by[i]));
+    kept.observations.push_back(map.observations[i]);
   }
   map = std::move(kept);
   return result;

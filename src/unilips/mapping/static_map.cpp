@@ -12,7 +12,8 @@ namespace {
 struct Cell {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   uint32_t count = 0;
-  std::vector<uint32_t> observed_by;
+  uint32_t observations = 0;  // distinct scans
+  uint32_t last_scan = 0;     // the scan that last added a point (scans come in order)
 };
 
 }  // namespace
@@ -41,15 +42,18 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
       c.sum += p;
       ++c.count;
       const auto id = static_cast<uint32_t>(s);
-      if (c.observed_by.empty() || c.observed_by.back() != id) c.observed_by.push_back(id);
+      if (c.observations == 0 || c.last_scan != id) {
+        ++c.observations;
+        c.last_scan = id;
+      }
     }
   }
   StaticMap map;
   map.points.reserve(cells.size());
-  map.observed_by.reserve(cells.size());
+  map.observations.reserve(cells.size());
   for (Cell& c : cells) {
     map.points.push_back((c.sum / c.count).cast<float>());
-    map.observed_by.push_back(std::move(c.observed_by));
+    map.observations.push_back(c.observations);
   }
   return map;
 }

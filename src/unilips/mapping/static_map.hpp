@@ -1,6 +1,8 @@
 #pragma once
 // The static map M of §3.1: the static points of all scans in the world frame, one point per
-// voxel (the centroid of the points that fell in it), each remembering which scans observed it.
+// voxel (the centroid of the points that fell in it), each remembering how many scans observed it
+// (a count, 4 bytes per point: the lists of scan indices took 60 bytes per point, 0.5 GB on a
+// 1000-frame log).
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
@@ -10,8 +12,8 @@
 namespace unilips::mapping {
 
 struct StaticMap {
-  std::vector<Eigen::Vector3f> points;             // world frame, m
-  std::vector<std::vector<uint32_t>> observed_by;  // per point: scan indices, ascending, unique
+  std::vector<Eigen::Vector3f> points;  // world frame, m
+  std::vector<uint32_t> observations;   // per point: how many scans observed it
 };
 
 // scans: sensor-frame points (deskewed to the frame time); moving: f_mos flags per point

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bump when a stage's results change meaning: older checkpoints then count as absent.
-constexpr const char* kStateVersion = "unilips 0.1.0 state 1";
+constexpr const char* kStateVersion = "unilips 0.1.0 state 2";
 constexpr std::array<const char*, 6> kStages = {"lidar",  "mapping", "image",
                                                 "fusion", "boxes",   "densify"};
 enum Stage { kLidar, kMapping, kImage, kFusion, kBoxes, kDensify };

@@ -29,11 +29,8 @@ void writeLidarOutputs(const fs::path& dir, const io::Sequence& seq, const Lidar
 
 void writeMappingOutputs(const fs::path& dir, const MappingStageResult& r) {
   io::writeKittiPoses(dir / "poses" / "refined.txt", r.refined.T_world_scan);
-  std::vector<uint32_t> observations(r.map.points.size());
-  for (std::size_t k = 0; k < observations.size(); ++k)
-    observations[k] = static_cast<uint32_t>(r.map.observed_by[k].size());
   io::writePly(dir / "map" / "static.ply", r.map.points,
-               {io::PlyField{"observations", {}, observations}});
+               {io::PlyField{"observations", {}, r.map.observations}});
 }
 
 void writeImageOutputs(const fs::path& dir, const io::Sequence& seq, const ImageStageResult& r) {

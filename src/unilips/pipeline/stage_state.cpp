@@ -188,7 +188,7 @@ void saveMappingState(const fs::path& path, const StageStamp& stamp, const Mappi
   w.vec(r.refined.loops);
   w.pod(r.refined.inertial_edges);
   w.vec(r.map.points);
-  w.vecs(r.map.observed_by);
+  w.vec(r.map.observations);
   w.pod(r.has_map_scores);
   w.pod(r.map_scores);
   w.pod(r.parked_kept_pct);
@@ -206,7 +206,7 @@ std::optional<StageStamp> loadMappingState(const fs::path& path, uint64_t key,
     in.vec(r.refined.loops);
     in.pod(r.refined.inertial_edges);
     in.vec(r.map.points);
-    in.vecs(r.map.observed_by);
+    in.vec(r.map.observations);
     in.pod(r.has_map_scores);
     in.pod(r.map_scores);
     in.pod(r.parked_kept_pct);

@@ -52,7 +52,8 @@ Outcome runOn(const io::Sequence& seq, const std::vector<Eigen::Isometry3d>& tru
   }
   mapping::MappingConfig cfg;
   Outcome o;
-  o.refined = mapping::refine(core::BorrowedScans(lidar.deskewed), lidar.moving, lidar.poses, cfg, inertial);
+  o.refined = mapping::refine(core::BorrowedScans(lidar.deskewed), lidar.moving, lidar.poses, cfg,
+                              inertial);
   eval::OdometryEvalConfig ec;
   ec.lengths_m = {10};
   o.odo_ate_m = eval::evaluateOdometry(lidar.poses, truth, ec).ate_m;

@@ -91,7 +91,7 @@ FusionStageResult runFusion(const io::Sequence& seq,
   r.in_refined = iwu.isStatic();
   std::vector<std::size_t> observations(map.points.size());
   for (std::size_t m = 0; m < observations.size(); ++m)
-    observations[m] = m < map.observed_by.size() ? map.observed_by[m].size() : 0;
+    observations[m] = m < map.observations.size() ? map.observations[m] : 0;
   fusion::dropShortLivedMovable(r.map_labels, observations, config.drop_movable_max_observations,
                                 r.in_refined);
   std::vector<Eigen::Vector3f> refined_points;

@@ -150,6 +150,22 @@ TEST(Cluster, VoxelChainsLinkPoints) {
   EXPECT_EQ(c.back(), dynamics::kNoCluster);
 }
 
+// The flat voxel table keeps the first value of a key, grows past half load, and packs
+// negative coordinates apart from positive ones.
+TEST(Cluster, VoxelTableStoresAndGrows) {
+  dynamics::VoxelTable t(4);
+  for (int i = 0; i < 1000; ++i) {
+    const auto [v, fresh] = t.emplace(dynamics::packVoxel(i % 37 - 18, i / 37, -i), i);
+    EXPECT_TRUE(fresh);
+    EXPECT_EQ(v, i);
+  }
+  EXPECT_EQ(t.size(), 1000u);
+  EXPECT_EQ(t.emplace(dynamics::packVoxel(-18, 0, 0), 5).first, 0);  // kept: 0, not 5
+  EXPECT_EQ(t.find(dynamics::packVoxel(1 % 37 - 18, 0, -1)), 1);
+  EXPECT_EQ(t.find(dynamics::packVoxel(18, 0, 1)), -1);
+  EXPECT_NE(dynamics::packVoxel(-1, 0, 0), dynamics::packVoxel(1, 0, 0));
+}
+
 TEST(Ground, PlaneIsGroundObjectsAreNot) {
   std::vector<int> tags;
   const auto scan =

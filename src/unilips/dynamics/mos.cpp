@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -126,11 +127,13 @@ std::vector<uint8_t> segmentMoving(const core::PointCloud& scan,
     const float r_sq = scan.xyz[i].squaredNorm();
     testable[i] = !ground[i] && r_sq >= lo_sq && r_sq <= hi_sq;
   }
-  const std::vector<uint8_t> conflicts =
-      countConflicts(scan, T_world_scan, neighbours, testable, c);
+  // The evidence (itself parallel) and the clusters (serial) are independent: side by side.
+  std::vector<uint8_t> conflicts;
+  std::vector<int32_t> cluster;
   int n_clusters = 0;
-  const std::vector<int32_t> cluster =
-      voxelClusters(scan.xyz, c.cluster_radius_m, testable, &n_clusters);
+  tbb::parallel_invoke(
+      [&] { conflicts = countConflicts(scan, T_world_scan, neighbours, testable, c); },
+      [&] { cluster = voxelClusters(scan.xyz, c.cluster_radius_m, testable, &n_clusters); });
   std::vector<int> seeds(n_clusters, 0), members(n_clusters, 0);
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (cluster[i] == kNoCluster) continue;
@@ -149,12 +152,25 @@ std::vector<uint8_t> segmentMoving(const core::PointCloud& scan,
     for (std::size_t i = 0; i < scan.size(); ++i)
       if (moving[i]) movers.add(scan.xyz[i]);
     if (movers.numVoxels() > 0) {
+      // The voxels within one voxel of a mover's: elsewhere movers.nearest finds nothing in
+      // the 27 voxels it searches, so one look-up here replaces its 27.
+      VoxelTable near_movers(27 * movers.numVoxels());
+      for (std::size_t i = 0; i < scan.size(); ++i) {
+        if (!moving[i]) continue;
+        const core::Voxel v = movers.voxelOf(scan.xyz[i]);
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz)
+              near_movers.emplace(packVoxel(v.x() + dx, v.y() + dy, v.z() + dz), 0);
+      }
       Eigen::Vector3f q;
       double d = 0;
-      for (std::size_t i = 0; i < scan.size(); ++i)
-        if (ground[i] && above_ground[i] > c.mover_clearance_m &&
-            movers.nearest(scan.xyz[i], q, d) && d <= c.cluster_radius_m)
-          moving[i] = 1;
+      for (std::size_t i = 0; i < scan.size(); ++i) {
+        if (!ground[i] || !(above_ground[i] > c.mover_clearance_m)) continue;
+        const core::Voxel v = movers.voxelOf(scan.xyz[i]);
+        if (near_movers.find(packVoxel(v.x(), v.y(), v.z())) < 0) continue;
+        if (movers.nearest(scan.xyz[i], q, d) && d <= c.cluster_radius_m) moving[i] = 1;
+      }
     }
   }
   return moving;

@@ -28,8 +28,7 @@ void score(const std::vector<uint16_t>& pred, const std::vector<uint32_t>& gt,
 
 }  // namespace
 
-FusionStageResult runFusion(const io::Sequence& seq,
-                            const std::vector<std::vector<Eigen::Vector3f>>& scans,
+FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& scans,
                             const std::vector<Eigen::Isometry3d>& poses,
                             const mapping::StaticMap& map, const ImageStageResult& image,
                             const FusionStageConfig& config, const MappingStageConfig& scoring,
@@ -60,7 +59,7 @@ FusionStageResult runFusion(const io::Sequence& seq,
                                                    : tbb::task_arena::automatic);
   arena.execute([&] {
     inBatches("matching", [&](std::size_t i) {
-      matches[i] = fusion::matchScan(index, scans[i], poses[i].cast<float>(), match_radius_m);
+      matches[i] = fusion::matchScan(index, *scans.scan(i), poses[i].cast<float>(), match_radius_m);
     });
   });
   const double match_s = secondsSince(t0);
@@ -69,7 +68,8 @@ FusionStageResult runFusion(const io::Sequence& seq,
   t0 = Clock::now();
   fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
   if (r.has_semantics && config.accumulate)
-    for (std::size_t i = 0; i < n; ++i) accumulator.addScan(scans[i], image.lifted[i], matches[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      accumulator.addScan(*scans.scan(i), image.lifted[i], matches[i]);
   r.map_labels = accumulator.labels();
   r.accumulate_s = secondsSince(t0);
 
@@ -84,7 +84,7 @@ FusionStageResult runFusion(const io::Sequence& seq,
   fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
   for (std::size_t i = 0; i < n; ++i) {
     if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
-    iwu.addScan(scans[i], poses[i], matches[i]);
+    iwu.addScan(*scans.scan(i), poses[i], matches[i]);
   }
   if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
   r.static_probability = iwu.probability();
@@ -110,8 +110,9 @@ FusionStageResult runFusion(const io::Sequence& seq,
   std::vector<std::vector<uint16_t>> propagated(n);
   // Frames are independent: in parallel (the map index is read-only).
   const auto frameOutputs = [&](std::size_t i) {
+    const auto scan = scans.scan(i);
     outputs::MapReadout read = outputs::readOffMaps(
-        scans[i], poses[i], index, matches[i], r.in_refined, from_map ? &r.map_labels : nullptr,
+        *scan, poses[i], index, matches[i], r.in_refined, from_map ? &r.map_labels : nullptr,
         from_map ? image.lifted[i] : no_labels, config.semantics,
         config.moving.no_correspondence_m);
     fusion::ScanMatches().match.swap(matches[i].match);  // no longer needed: free it
@@ -121,18 +122,19 @@ FusionStageResult runFusion(const io::Sequence& seq,
     } else if (r.has_semantics) {
       propagated[i] = r.labels[i] = image.lifted[i];  // ablation: the scan's own labels
     } else {
-      propagated[i].assign(scans[i].size(), 0);
-      r.labels[i].assign(scans[i].size(), 0);
+      propagated[i].assign(scan->size(), 0);
+      r.labels[i].assign(scan->size(), 0);
     }
-    r.moving[i] = outputs::movingFromCandidates(scans[i], read.candidate, config.moving);
-    outputs::labelMovingPoints(scans[i], r.moving[i], r.labels[i], config.moving);
+    r.moving[i] = outputs::movingFromCandidates(*scan, read.candidate, config.moving);
+    outputs::labelMovingPoints(*scan, r.moving[i], r.labels[i], config.moving);
   };
   inBatches("outputs", frameOutputs);
   r.outputs_s = secondsSince(t0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (scans[i].empty()) continue;  // a skipped frame: its labels cannot be checked
+    const std::size_t points = r.moving[i].size();  // one flag per scan point
+    if (points == 0) continue;                      // a skipped frame: its labels cannot be checked
     const auto gt = seq.labels(i);
-    if (!gt || gt->size() != scans[i].size()) continue;
+    if (!gt || gt->size() != points) continue;
     r.has_scores = true;
     if (r.has_semantics) {
       score(propagated[i], *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);

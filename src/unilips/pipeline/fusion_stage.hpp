@@ -61,8 +61,7 @@ struct FusionStageResult {
 
 // scans / poses: the deskewed scans and refined poses T'; map: M; image: the lifted labels
 // (image.ran = false: no semantics, moving objects and M_refined only).
-FusionStageResult runFusion(const io::Sequence& seq,
-                            const std::vector<std::vector<Eigen::Vector3f>>& scans,
+FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& scans,
                             const std::vector<Eigen::Isometry3d>& poses,
                             const mapping::StaticMap& map, const ImageStageResult& image,
                             const FusionStageConfig& config, const MappingStageConfig& scoring,

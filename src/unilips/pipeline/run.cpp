@@ -63,13 +63,6 @@ fs::path statePath(const fs::path& dir, Stage stage) {
   return dir / "state" / (std::string(kStages[stage]) + ".bin");
 }
 
-// Every scan of the store in memory (for the stages that do not read scan by scan yet).
-std::vector<core::ScanPoints> allScans(const ScanStore& store) {
-  std::vector<core::ScanPoints> all(store.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = *store.scan(i);
-  return all;
-}
-
 // Whether dir/state holds a stage checkpoint.
 bool hasCheckpoint(const fs::path& dir) {
   std::error_code ec;
@@ -224,8 +217,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   if (!skipped(kFusion, loadFusionState(statePath(tmp, kFusion), keys[kFusion], fused))) {
     begin(kFusion, {"labels", "mos", "map/refined.ply"});
     needScans();
-    fused = runFusion(*seq, allScans(scans), T_world_scan, mapped.map, lifted, config.fusion,
-                      config.mapping, progress);
+    fused = runFusion(*seq, scans, T_world_scan, mapped.map, lifted, config.fusion, config.mapping,
+                      progress);
     writeFusionOutputs(tmp, *seq, mapped.map, fused);
     addFusionMetrics(fused, stamp.metrics);
     finish(kFusion, fusionLogLines(fused));

@@ -36,7 +36,7 @@ order = ["odometry", "mos_init", "mapping", "static_map", "lifting", "fusion", "
          "propagation", "iwu", "boxes", "densify"]
 for stage in order:
     v = m.get(f"runtime.{stage}_s")
-    if isinstance(v, (int, float)) and v > 0:
+    if isinstance(v, (int, float)) and v >= 0.01:
         indent = "    " if stage in ("accumulation", "propagation", "iwu") else "  "
         print(f"{indent}{stage:<14} {v:7.2f} s  {frames / v:8.1f} frames/s")
 PY

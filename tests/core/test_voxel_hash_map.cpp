@@ -53,3 +53,16 @@ TEST(VoxelHashMap, NearestMatchesBruteForceOverNeighbourVoxels) {
     EXPECT_NEAR(d, best, 1e-5);
   }
 }
+
+// Big arrays on the huge-page allocator hold their values, small ones too, and grow like any
+// vector (the 2 MB alignment is an implementation detail).
+TEST(HugePageAllocator, SmallAndBigVectors) {
+  unilips::core::HugeVector<int> small(10, 7), big;
+  for (int i = 0; i < 3000000; ++i) big.push_back(i);
+  EXPECT_EQ(small[9], 7);
+  EXPECT_EQ(big.size(), 3000000u);
+  long sum = 0;
+  for (const int v : big) sum += v;
+  EXPECT_EQ(sum, 2999999L * 3000000L / 2);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big.data()) % (std::uintptr_t{1} << 21), 0u);
+}

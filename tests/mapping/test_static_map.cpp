@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <tuple>
@@ -78,4 +79,45 @@ TEST(StaticMap, OnePointPerVoxelOfADenseCloud) {
   moving.pop_back();
   EXPECT_THROW(mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, voxel),
                std::invalid_argument);
+}
+
+// The map equals a plain single pass (std::unordered_map, scans in order): same points bit for
+// bit, same order, same counts, over many scans with moving flags and voxels shared by scans.
+TEST(StaticMap, EqualsASinglePassReference) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> u(-6.f, 6.f);
+  std::vector<std::vector<Eigen::Vector3f>> scans(21);
+  std::vector<std::vector<uint8_t>> moving(scans.size());
+  std::vector<Eigen::Isometry3d> poses(scans.size());
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    for (int i = 0; i < 3000; ++i) scans[s].emplace_back(u(rng), u(rng), 0.2f * u(rng));
+    if (s % 3 != 0)
+      for (std::size_t i = 0; i < scans[s].size(); ++i) moving[s].push_back(rng() % 7 == 0);
+    poses[s] = Eigen::Translation3d(0.3 * s, -0.1 * s, 0.01 * s) *
+               Eigen::AngleAxisd(0.05 * s, Eigen::Vector3d::UnitZ());
+  }
+  struct Ref {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    uint32_t count = 0, observations = 0, last = 0;
+  };
+  std::map<std::tuple<int, int, int>, std::size_t> index;
+  std::vector<Ref> ref;
+  for (std::size_t s = 0; s < scans.size(); ++s)
+    for (std::size_t i = 0; i < scans[s].size(); ++i) {
+      if (!moving[s].empty() && moving[s][i]) continue;
+      const Eigen::Vector3d p = poses[s] * scans[s][i].cast<double>();
+      const Eigen::Vector3i v = (p * 10.0).array().floor().cast<int>();
+      const auto [it, fresh] = index.try_emplace({v.x(), v.y(), v.z()}, ref.size());
+      if (fresh) ref.emplace_back();
+      Ref& r = ref[it->second];
+      r.sum += p;
+      ++r.count;
+      if (r.observations == 0 || r.last != s) ++r.observations, r.last = static_cast<uint32_t>(s);
+    }
+  const auto map = mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, 0.1);
+  ASSERT_EQ(map.points.size(), ref.size());
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    ASSERT_EQ(map.points[k], (ref[k].sum / ref[k].count).cast<float>().eval()) << k;
+    ASSERT_EQ(map.observations[k], ref[k].observations) << k;
+  }
 }

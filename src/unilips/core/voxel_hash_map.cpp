@@ -1,7 +1,11 @@
 #include "unilips/core/voxel_hash_map.hpp"
 
+#include <sys/mman.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 namespace unilips::core {
@@ -88,6 +92,26 @@ bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
 }  // namespace unilips::core
 
 namespace unilips::core {
+
+namespace {
+constexpr std::size_t kHuge = std::size_t{1} << 21;  // 2 MB: the x86-64 huge page
+}  // namespace
+
+void* allocateHuge(std::size_t bytes) {
+  if (bytes < kHuge) return ::operator new(bytes);
+  const std::size_t rounded = (bytes + kHuge - 1) & ~(kHuge - 1);
+  void* p = std::aligned_alloc(kHuge, rounded);
+  if (!p) throw std::bad_alloc();
+  madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without THP the pages stay 4 KB
+  return p;
+}
+
+void freeHuge(void* p, std::size_t bytes) {
+  if (bytes < kHuge)
+    ::operator delete(p);
+  else
+    std::free(p);
+}
 
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
                                              double voxel_m) {

@@ -49,6 +49,35 @@ class VoxelHashMap {
 
 namespace unilips::core {
 
+// Allocator for the big voxel arrays that are read at random (hash tables and cells of the
+// static map, the map index): blocks of 2 MB and more are 2 MB aligned and advised onto
+// transparent huge pages (madvise), so a random access costs no TLB miss and a first touch one
+// page fault per 2 MB instead of per 4 KB (both are dear on virtual machines). Smaller blocks
+// come from operator new. Stateless: any two compare equal.
+void* allocateHuge(std::size_t bytes);
+void freeHuge(void* p, std::size_t bytes);
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}  // NOLINT: implicit, as allocators are
+  T* allocate(std::size_t n) { return static_cast<T*>(allocateHuge(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) { freeHuge(p, n * sizeof(T)); }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const HugePageAllocator<U>&) const {
+    return false;
+  }
+};
+
+template <class T>
+using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
 // One point per voxel of size voxel_m (the first one met), in input order.
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
                                              double voxel_m);

@@ -181,3 +181,21 @@ TEST(MapIndex, MatchScanIsNearestPerPoint) {
   }
   EXPECT_EQ(m.match[3].index, -1);
 }
+
+// Dense clouds use blocks of 4 x 4 x 4 cells, sparse ones a table per cell: both answer as
+// brute force, across negative and positive cell coordinates and block borders.
+TEST(MapIndex, DenseAndSparseLayoutsMatchBruteForce) {
+  for (const float half : {3.f, 300.f}) {  // about 50 vs far below 1 point per block
+    const auto pts = randomCloud(5000, half, 12);
+    const MapIndex index(pts, 0.3f);
+    auto queries = randomCloud(300, half, 13);
+    for (int i = 0; i < 100; ++i) queries.push_back(pts[static_cast<std::size_t>(41 * i)]);
+    std::vector<int> got;
+    for (const float r : {0.1f, 0.3f, 1.f, 2.5f})
+      for (const auto& q : queries) {
+        ASSERT_EQ(index.nearest(q, r), bruteNearest(pts, q, r)) << half << " " << r;
+        index.radius(q, r, got);
+        ASSERT_EQ(got, bruteRadius(pts, q, r)) << half << " " << r;
+      }
+  }
+}

@@ -1,4 +1,5 @@
 unilips_module(fusion
-  SOURCES map_index.cpp accumulation.cpp propagation.cpp spherical_image.cpp ray_image.cpp iwu.cpp
+  SOURCES map_index.cpp map_index_queries.cpp accumulation.cpp propagation.cpp spherical_image.cpp
+    ray_image.cpp iwu.cpp
   DEPS unilips::core
   PRIVATE_DEPS TBB::tbb)

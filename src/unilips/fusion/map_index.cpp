@@ -9,42 +9,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "unilips/fusion/map_index_grid.hpp"
+
 namespace unilips::fusion {
-namespace {
 
-constexpr int kBits = 21;                               // per axis in the packed key
-constexpr int64_t kOffset = int64_t{1} << (kBits - 1);  // 2^20
-constexpr int64_t kLimit = kOffset - 2;                 // |cell| <= kLimit (room for neighbours)
-constexpr uint64_t kAxisMask = (uint64_t{1} << kBits) - 1;
-constexpr uint64_t kEmpty = ~uint64_t{0};
-
-uint64_t pack(int64_t x, int64_t y, int64_t z) {
-  return (static_cast<uint64_t>(x + kOffset) << (2 * kBits)) |
-         (static_cast<uint64_t>(y + kOffset) << kBits) | static_cast<uint64_t>(z + kOffset);
-}
-
-int64_t unpack(uint64_t key, int axis) {
-  return static_cast<int64_t>((key >> ((2 - axis) * kBits)) & kAxisMask) - kOffset;
-}
-
-// splitmix64 finaliser: packed keys of neighbouring cells differ in few bits.
-uint64_t mix(uint64_t k) {
-  k ^= k >> 31;
-  k *= 0x7fb5d329728ea185ULL;
-  k ^= k >> 27;
-  k *= 0x81dadef4bc2dd44dULL;
-  return k ^ (k >> 33);
-}
-
-// Cell coordinate of v, clamped far outside the valid range for absurd values.
-int64_t cellCoord(float v, float inv_cell) {
-  double f = std::floor(static_cast<double>(v) * inv_cell);
-  if (!(f >= -1e12)) f = -1e12;  // also NaN
-  if (!(f <= 1e12)) f = 1e12;
-  return static_cast<int64_t>(f);
-}
-
-}  // namespace
+using grid::blockKey;
+using grid::cellCoord;
+using grid::kBlockCells;
+using grid::kEmpty;
+using grid::kLimit;
+using grid::localCell;
+using grid::mix;
+using grid::pack;
+using grid::unpack;
 
 MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
     : cell_m_(cell_m), inv_cell_(1.f / cell_m) {
@@ -94,24 +71,62 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
       lo_[a] = std::min(lo_[a], unpack(key, a));
       hi_[a] = std::max(hi_[a], unpack(key, a));
     }
+  // Blocks of 4 x 4 x 4 cells when they hold 8 cells or more on average (a block's 64 ranges
+  // then cost at most 64 bytes per cell); a plain per-cell table otherwise.
+  std::vector<uint64_t> block_keys;
+  for (const uint64_t key : cell_key_) {
+    const uint64_t b = blockKey(unpack(key, 0), unpack(key, 1), unpack(key, 2));
+    if (block_keys.empty() || block_keys.back() != b) block_keys.push_back(b);
+  }
+  std::sort(block_keys.begin(), block_keys.end());
+  block_keys.erase(std::unique(block_keys.begin(), block_keys.end()), block_keys.end());
+  blocked_ = block_keys.size() * 8 <= cell_key_.size();
+  const std::size_t entries = blocked_ ? block_keys.size() : cell_key_.size();
   std::size_t table_size = 16;
-  while (table_size < 2 * cell_key_.size()) table_size *= 2;
+  while (table_size < 2 * entries) table_size *= 2;
   table_mask_ = table_size - 1;
   table_.assign(table_size, Slot{kEmpty, 0, 0});
-  for (std::size_t c = 0; c < cell_key_.size(); ++c) {
-    uint64_t h = mix(cell_key_[c]) & table_mask_;
+  auto insert = [&](uint64_t key, uint32_t begin, uint32_t end) {
+    uint64_t h = mix(key) & table_mask_;
     while (table_[h].key != kEmpty) h = (h + 1) & table_mask_;
-    table_[h] = Slot{cell_key_[c], cell_begin_[c], cell_begin_[c + 1]};
+    table_[h] = Slot{key, begin, end};
+  };
+  if (!blocked_) {
+    for (std::size_t c = 0; c < cell_key_.size(); ++c)
+      insert(cell_key_[c], cell_begin_[c], cell_begin_[c + 1]);
+    return;
+  }
+  // Block slots hold the block's number in `begin`; its cells' ranges lie in block_cells_.
+  for (std::size_t b = 0; b < block_keys.size(); ++b)
+    insert(block_keys[b], static_cast<uint32_t>(b), 0);
+  block_cells_.assign(block_keys.size() * kBlockCells, Range{});
+  for (std::size_t c = 0; c < cell_key_.size(); ++c) {
+    const int64_t x = unpack(cell_key_[c], 0), y = unpack(cell_key_[c], 1),
+                  z = unpack(cell_key_[c], 2);
+    const auto b = static_cast<std::size_t>(
+        std::lower_bound(block_keys.begin(), block_keys.end(), blockKey(x, y, z)) -
+        block_keys.begin());
+    block_cells_[b * kBlockCells + localCell(x, y, z)] = {cell_begin_[c], cell_begin_[c + 1]};
   }
 }
 
-MapIndex::Range MapIndex::findCell(int64_t x, int64_t y, int64_t z) const {
+MapIndex::Range MapIndex::findCell(int64_t x, int64_t y, int64_t z, BlockMemo* memo) const {
   if (x < lo_[0] || x > hi_[0] || y < lo_[1] || y > hi_[1] || z < lo_[2] || z > hi_[2]) return {};
-  const uint64_t key = pack(x, y, z);
+  const uint64_t key = blocked_ ? blockKey(x, y, z) : pack(x, y, z);
+  if (blocked_ && memo && memo->key == key)
+    return memo->block ? memo->block[localCell(x, y, z)] : Range{};
   for (uint64_t h = mix(key) & table_mask_;; h = (h + 1) & table_mask_) {
-    const Slot& slot = table_[h];  // key and slot range in one cache line
-    if (slot.key == key) return {slot.begin, slot.end};
-    if (slot.key == kEmpty) return {};
+    const Slot& slot = table_[h];  // key and range (or block) in one cache line
+    if (slot.key == key) {
+      if (!blocked_) return {slot.begin, slot.end};
+      const Range* block = block_cells_.data() + std::size_t{slot.begin} * kBlockCells;
+      if (memo) *memo = {key, block};
+      return block[localCell(x, y, z)];
+    }
+    if (slot.key == kEmpty) {
+      if (blocked_ && memo) *memo = {key, nullptr};
+      return {};
+    }
   }
 }
 
@@ -131,6 +146,7 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
   float best_d2 = max_dist_m * max_dist_m;  // +inf for an unbounded search
   int best = -1;
   const float eps = 1e-4f * cell_m_;  // keeps the cell pruning conservative under rounding
+  BlockMemo memo;
   int64_t c[3];
   int64_t k_min = 0, k_max = 0;  // shells below k_min miss the occupied bounds
   for (int a = 0; a < 3; ++a) {
@@ -152,7 +168,7 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
   if (k_min == 0) {
     // p's own cell, then the 26 around it nearest first, each while it may hold a better or
     // tied point (most searches end here: the next shell is a whole cell away).
-    scanCell(findCell(c[0], c[1], c[2]), p, best, best_d2);
+    scanCell(findCell(c[0], c[1], c[2], &memo), p, best, best_d2);
     float gap2[3][3];  // per axis, offset -1 / 0 / +1: squared gap to that cell row, m^2
     for (int a = 0; a < 3; ++a)
       for (int d = -1; d <= 1; ++d) {
@@ -179,8 +195,8 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
           around[k] = n;
         }
     for (int k = 0; k < count && around[k].d2 <= best_d2; ++k)
-      scanCell(findCell(c[0] + around[k].dx, c[1] + around[k].dy, c[2] + around[k].dz), p, best,
-               best_d2);
+      scanCell(findCell(c[0] + around[k].dx, c[1] + around[k].dy, c[2] + around[k].dz, &memo), p,
+               best, best_d2);
     k_first = 2;
   }
   // Chebyshev shells of cells around p's cell; shell k holds only points farther than
@@ -201,130 +217,12 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
           if (dz < z0) continue;
           const int64_t q[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
           if (boxDist2(q) > best_d2) continue;
-          scanCell(findCell(q[0], q[1], q[2]), p, best, best_d2);
+          scanCell(findCell(q[0], q[1], q[2], &memo), p, best, best_d2);
         }
       }
   }
   if (best >= 0 && distance_sq_out) *distance_sq_out = best_d2;
   return best;
-}
-
-void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const {
-  out.clear();
-  if (original_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return;
-  const float eps = 1e-4f * cell_m_, r2 = r_m * r_m;
-  int64_t lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(lo_[a], cellCoord(p[a] - r_m - eps, inv_cell_));
-    hi[a] = std::min(hi_[a], cellCoord(p[a] + r_m + eps, inv_cell_));
-  }
-  for (int64_t x = lo[0]; x <= hi[0]; ++x)
-    for (int64_t y = lo[1]; y <= hi[1]; ++y)
-      for (int64_t z = lo[2]; z <= hi[2]; ++z) {
-        const Range cell = findCell(x, y, z);
-        for (uint32_t s = cell.begin; s < cell.end; ++s)
-          if (packed_[s].distanceSq(p) <= r2) out.push_back(packed_[s].index);
-      }
-  std::sort(out.begin(), out.end());
-}
-
-MapIndex::NearestTwo MapIndex::nearestTwo(const Eigen::Vector3f& p, float r_m,
-                                          const std::vector<uint8_t>& flags) const {
-  NearestTwo out;
-  if (original_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return out;
-  if (flags.size() != packed_.size())
-    throw std::invalid_argument("MapIndex::nearestTwo: one flag per point expected");
-  const float eps = 1e-4f * cell_m_, r2 = r_m * r_m;
-  int64_t lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(lo_[a], cellCoord(p[a] - r_m - eps, inv_cell_));
-    hi[a] = std::min(hi_[a], cellCoord(p[a] + r_m + eps, inv_cell_));
-    if (lo[a] > hi[a]) return out;
-  }
-  // Per axis and cell offset the gap from p to the cell, slightly underestimated, m^2.
-  auto gap2 = [&](int a, int64_t q) {
-    const float l = static_cast<float>(q) * cell_m_;
-    const float d = std::max(0.f, std::max(l - p[a], p[a] - (l + cell_m_)) - eps);
-    return d * d;
-  };
-  // The cells within r_m, nearest first (at most 3 per axis when r_m <= cell_m; larger radii
-  // take them in grid order), each visited while it may still hold a better or tied point.
-  struct Near {
-    float d2;
-    int64_t x, y, z;
-  };
-  Near cells[27];
-  int count = 0;
-  const bool sorted = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) <= 27;
-  float all_d2 = r2, sub_d2 = r2;  // as nearest(): a point at exactly r_m is accepted
-  auto visit = [&](const Near& c) {
-    if (c.d2 > sub_d2) return;  // sub_d2 >= all_d2: nothing there can improve either
-    const Range cell = findCell(c.x, c.y, c.z);
-    for (uint32_t s = cell.begin; s < cell.end; ++s) {
-      const float d2 = packed_[s].distanceSq(p);
-      if (d2 > r2) continue;
-      const int i = packed_[s].index;
-      if (d2 < all_d2 || (d2 == all_d2 && (out.all < 0 || i < out.all))) {
-        out.all = i;
-        all_d2 = d2;
-      }
-      if (flags[static_cast<std::size_t>(i)] &&
-          (d2 < sub_d2 || (d2 == sub_d2 && (out.sub < 0 || i < out.sub)))) {
-        out.sub = i;
-        sub_d2 = d2;
-      }
-    }
-  };
-  for (int64_t x = lo[0]; x <= hi[0]; ++x)
-    for (int64_t y = lo[1]; y <= hi[1]; ++y)
-      for (int64_t z = lo[2]; z <= hi[2]; ++z) {
-        const Near c{gap2(0, x) + gap2(1, y) + gap2(2, z), x, y, z};
-        if (!sorted) {
-          visit(c);
-        } else if (c.d2 <= r2) {
-          int k = count++;  // insertion sort by gap
-          for (; k > 0 && cells[k - 1].d2 > c.d2; --k) cells[k] = cells[k - 1];
-          cells[k] = c;
-        }
-      }
-  for (int k = 0; k < count && cells[k].d2 <= sub_d2; ++k) visit(cells[k]);
-  if (out.all >= 0) out.all_d2 = all_d2;
-  if (out.sub >= 0) out.sub_d2 = sub_d2;
-  return out;
-}
-
-int64_t MapIndex::keyOffset(int dx, int dy, int dz) {
-  return (static_cast<int64_t>(dx) << (2 * kBits)) + (static_cast<int64_t>(dy) << kBits) + dz;
-}
-
-void MapIndex::neighbourCells(std::size_t cell,
-                              std::vector<std::pair<uint32_t, uint32_t>>& out) const {
-  out.clear();
-  const uint64_t key = cell_key_[cell];
-  const int64_t x = unpack(key, 0), y = unpack(key, 1), z = unpack(key, 2);
-  for (int64_t dx = -1; dx <= 1; ++dx)
-    for (int64_t dy = -1; dy <= 1; ++dy)
-      for (int64_t dz = -1; dz <= 1; ++dz) {
-        const Range c = findCell(x + dx, y + dy, z + dz);
-        if (c.begin < c.end) out.emplace_back(c.begin, c.end);
-      }
-}
-
-ScanMatches matchScan(const MapIndex& map, const std::vector<Eigen::Vector3f>& scan_sensor,
-                      const Eigen::Isometry3f& T_world_scan, float radius_m) {
-  ScanMatches out;
-  out.radius_m = radius_m;
-  out.match.resize(scan_sensor.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan_sensor.size(), 2048),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t j = r.begin(); j != r.end(); ++j) {
-                        ScanMatches::Match& m = out.match[j];
-                        m.index =
-                            map.nearest(T_world_scan * scan_sensor[j], radius_m, &m.distance_sq);
-                        if (m.index < 0) m.distance_sq = 0.f;
-                      }
-                    });
-  return out;
 }
 
 }  // namespace unilips::fusion

@@ -62,7 +62,12 @@ class MapIndex {
   };
   // Slot range of the cell at integer cell coordinates, empty when the cell is empty or out
   // of range.
-  Range findCell(int64_t x, int64_t y, int64_t z) const;
+  // The last block a query looked up (blocked_ only): the cells around a query mostly share it.
+  struct BlockMemo {
+    uint64_t key = ~uint64_t{0};
+    const Range* block = nullptr;  // its 64 ranges; null when the block is empty
+  };
+  Range findCell(int64_t x, int64_t y, int64_t z, BlockMemo* memo = nullptr) const;
   void scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const;
 
   float cell_m_, inv_cell_;
@@ -84,7 +89,12 @@ class MapIndex {
     uint64_t key;         // packed cell coordinates, all ones = free
     uint32_t begin, end;  // the cell's slots (16-byte table entries, four per cache line)
   };
-  std::vector<Slot> table_;  // open addressing, power-of-two size
+  // Open addressing, power-of-two size, over the cells, or (blocked_) over blocks of 4 x 4 x 4
+  // cells whose 64 ranges lie side by side in block_cells_: the cells around a query then
+  // share one table entry and a few cache lines.
+  std::vector<Slot> table_;
+  bool blocked_ = false;
+  std::vector<Range> block_cells_;
   uint64_t table_mask_ = 0;
   // Occupied cell bounds (empty index: lo > hi).
   int64_t lo_[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi_[3] = {INT64_MIN, INT64_MIN, INT64_MIN};

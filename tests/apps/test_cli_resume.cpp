@@ -10,10 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "../support/same_outputs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,11 +22,6 @@ namespace {
 
 fs::path tempPath(const std::string& name) {
   return fs::temp_directory_path() / ("unilips_cli_" + name + "_" + std::to_string(::getpid()));
-}
-
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 // Starts the CLI with stdout and stderr into `log`; returns its pid.
@@ -54,27 +50,6 @@ int run(const std::vector<std::string>& args) {
   return wait(spawn(args, tempPath("log.txt")));
 }
 
-void expectSameOutputs(const fs::path& a, const fs::path& b) {
-  std::size_t files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(a)) {
-    if (!e.is_regular_file()) continue;
-    const fs::path rel = fs::relative(e.path(), a);
-    if (rel == "log.txt" || *rel.begin() == "state") continue;
-    ASSERT_TRUE(fs::exists(b / rel)) << rel;
-    ++files;
-    if (rel == "metrics.json") {
-      auto ma = nlohmann::json::parse(bytes(a / rel)), mb = nlohmann::json::parse(bytes(b / rel));
-      for (auto* m : {&ma, &mb})
-        for (auto it = m->begin(); it != m->end();)
-          it = it.key().rfind("runtime.", 0) == 0 ? m->erase(it) : std::next(it);
-      EXPECT_EQ(ma, mb);
-    } else {
-      EXPECT_TRUE(bytes(a / rel) == bytes(b / rel)) << rel << " differs";
-    }
-  }
-  EXPECT_GT(files, 50u);
-}
-
 }  // namespace
 
 TEST(CliResume, KilledInTheMiddleOfAStageAndRunAgainGivesTheSameFiles) {
@@ -87,24 +62,25 @@ TEST(CliResume, KilledInTheMiddleOfAStageAndRunAgainGivesTheSameFiles) {
   const pid_t pid = spawn({"run", "--input", drive, "--out", out}, log);
   bool reached = false;
   for (int i = 0; i < 12000 && !reached; ++i) {  // up to 120 s
-    reached = bytes(log).find("\niwu ") != std::string::npos;
+    reached = unilips::test::fileBytes(log).find("\niwu ") != std::string::npos;
     if (!reached) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   kill(pid, SIGKILL);
   EXPECT_EQ(wait(pid), -SIGKILL);
-  ASSERT_TRUE(reached) << bytes(log);
+  ASSERT_TRUE(reached) << unilips::test::fileBytes(log);
   const fs::path partial = out + ".partial";
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(fs::exists(partial / "state" / "image.bin"));
   EXPECT_FALSE(fs::exists(partial / "state" / "fusion.bin")) << "the fusion stage had finished";
 
-  ASSERT_EQ(run({"run", "--input", drive, "--out", out}), 0) << bytes(tempPath("log.txt"));
+  ASSERT_EQ(run({"run", "--input", drive, "--out", out}), 0)
+      << unilips::test::fileBytes(tempPath("log.txt"));
   EXPECT_FALSE(fs::exists(partial));
-  EXPECT_NE(
-      bytes(fs::path(out) / "log.txt").find("stages up to date (kept): lidar, mapping, image"),
-      std::string::npos);
-  expectSameOutputs(whole, out);
-  expectSameOutputs(out, whole);
+  EXPECT_NE(unilips::test::fileBytes(fs::path(out) / "log.txt")
+                .find("stages up to date (kept): lidar, mapping, image"),
+            std::string::npos);
+  unilips::test::expectSameOutputs(whole, out);
+  unilips::test::expectSameOutputs(out, whole);
   for (const auto& p : {drive, whole, out}) fs::remove_all(p);
   fs::remove(log);
   fs::remove(tempPath("log.txt"));

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "../support/same_outputs.hpp"
 #include "unilips/pipeline/run.hpp"
 #include "unilips/sim/simulator.hpp"
 
@@ -19,33 +19,6 @@ namespace {
 
 fs::path tempPath(const std::string& name) {
   return fs::temp_directory_path() / ("unilips_resume_" + name + "_" + std::to_string(::getpid()));
-}
-
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-// Every file of a run but log.txt, state/ and metrics.json's runtime.* figures.
-void expectSameOutputs(const fs::path& a, const fs::path& b) {
-  std::size_t files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(a)) {
-    if (!e.is_regular_file()) continue;
-    const fs::path rel = fs::relative(e.path(), a);
-    if (rel == "log.txt" || *rel.begin() == "state") continue;
-    ASSERT_TRUE(fs::exists(b / rel)) << rel;
-    ++files;
-    if (rel == "metrics.json") {
-      auto ma = nlohmann::json::parse(bytes(a / rel)), mb = nlohmann::json::parse(bytes(b / rel));
-      for (auto* m : {&ma, &mb})
-        for (auto it = m->begin(); it != m->end();)
-          it = it.key().rfind("runtime.", 0) == 0 ? m->erase(it) : std::next(it);
-      EXPECT_EQ(ma, mb);
-    } else {
-      EXPECT_TRUE(bytes(a / rel) == bytes(b / rel)) << rel << " differs";
-    }
-  }
-  EXPECT_GT(files, 50u);
 }
 
 class Resume : public ::testing::Test {
@@ -89,8 +62,8 @@ TEST_F(Resume, StoppedInTheMiddleOfAStageResumesToTheSameFiles) {
   EXPECT_EQ(resumed.stages_skipped, (std::vector<std::string>{"lidar", "mapping", "image"}));
   EXPECT_EQ(resumed.stages_run, (std::vector<std::string>{"fusion", "boxes", "densify"}));
   EXPECT_FALSE(fs::exists(partial));
-  expectSameOutputs(tempPath("whole"), out);
-  expectSameOutputs(out, tempPath("whole"));
+  unilips::test::expectSameOutputs(tempPath("whole"), out);
+  unilips::test::expectSameOutputs(out, tempPath("whole"));
   fs::remove_all(out);
 }
 
@@ -106,7 +79,7 @@ TEST_F(Resume, AChangedSettingRerunsItsStageAndTheLaterOnes) {
   run.boxes.smooth = true;
   const auto back = pipeline::runPipeline(tempPath("drive"), out, run);
   EXPECT_EQ(back.stages_run, (std::vector<std::string>{"boxes", "densify"}));
-  expectSameOutputs(tempPath("whole"), out);
+  unilips::test::expectSameOutputs(tempPath("whole"), out);
   // --overwrite recomputes everything.
   run.overwrite = true;
   EXPECT_EQ(pipeline::runPipeline(tempPath("drive"), out, run).stages_run.size(), 6u);
@@ -116,7 +89,7 @@ TEST_F(Resume, AChangedSettingRerunsItsStageAndTheLaterOnes) {
   run.overwrite = false;
   const auto repaired = pipeline::runPipeline(tempPath("drive"), out, run);
   EXPECT_EQ(repaired.stages_skipped, (std::vector<std::string>{"lidar"}));
-  expectSameOutputs(tempPath("whole"), out);
+  unilips::test::expectSameOutputs(tempPath("whole"), out);
   fs::remove_all(out);
 }
 

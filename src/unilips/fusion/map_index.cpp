@@ -176,13 +176,15 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
                               a == 2 ? c[2] + d : c[2]};
         gap2[a][d + 1] = boxDist2(q);  // the other two axes add 0: p lies in their row
       }
+    float face2 = gap2[0][0];  // the nearest face of p's cell: beyond best, no neighbour counts
+    for (int a = 0; a < 3; ++a) face2 = std::min({face2, gap2[a][0], gap2[a][2]});
     struct Near {
       float d2;
       int dx, dy, dz;
     };
     Near around[26];
     int count = 0;
-    for (int dx = -1; dx <= 1; ++dx)
+    for (int dx = -1; dx <= 1 && face2 <= best_d2; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           if ((dx == 0 && dy == 0 && dz == 0) || c[0] + dx < lo_[0] || c[0] + dx > hi_[0] ||

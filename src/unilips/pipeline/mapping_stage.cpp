@@ -37,16 +37,6 @@ eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
   return eval::evaluateDynamicMap(gt_points, gt_dynamic, map_points, config.eval_min_dis_m);
 }
 
-eval::MapScores scoreMap(const io::Sequence& seq,
-                         const std::vector<std::vector<Eigen::Vector3f>>& scans,
-                         const std::vector<Eigen::Isometry3d>& poses,
-                         const std::vector<Eigen::Vector3f>& map_points,
-                         const MappingStageConfig& config, bool& has_labels,
-                         double& parked_kept_pct) {
-  return scoreMap(seq, core::BorrowedScans(scans), poses, map_points, config, has_labels,
-                  parked_kept_pct);
-}
-
 MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& scans,
                               const std::vector<std::vector<uint8_t>>& moving,
                               const std::vector<Eigen::Isometry3d>& poses,

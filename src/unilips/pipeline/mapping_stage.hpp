@@ -49,12 +49,5 @@ eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
                          const std::vector<Eigen::Vector3f>& map_points,
                          const MappingStageConfig& config, bool& has_labels,
                          double& parked_kept_pct);
-// The same over scans held in memory.
-eval::MapScores scoreMap(const io::Sequence& seq,
-                         const std::vector<std::vector<Eigen::Vector3f>>& scans,
-                         const std::vector<Eigen::Isometry3d>& poses,
-                         const std::vector<Eigen::Vector3f>& map_points,
-                         const MappingStageConfig& config, bool& has_labels,
-                         double& parked_kept_pct);
 
 }  // namespace unilips::pipeline

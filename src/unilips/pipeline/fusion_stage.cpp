@@ -8,6 +8,7 @@
 
 #include "unilips/core/labels.hpp"
 #include "unilips/fusion/map_index.hpp"
+#include "unilips/pipeline/frame_file.hpp"
 #include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
@@ -26,25 +27,67 @@ void score(const std::vector<uint16_t>& pred, const std::vector<uint32_t>& gt,
   }
 }
 
+// Each scan's nearest map points, from the search to their three readers: in memory, or in a
+// temporary file so that 8 bytes per scan point of the whole log are not held at once.
+class MatchStore {
+ public:
+  MatchStore(std::size_t scans, const std::filesystem::path& file) {
+    if (file.empty())
+      memory_.resize(scans);
+    else
+      file_ = std::make_unique<FrameFile>(file);
+  }
+  ~MatchStore() {
+    if (file_) file_->remove();
+  }
+  void put(std::size_t i, fusion::ScanMatches matches) {
+    radius_m_ = matches.radius_m;  // one radius for every scan
+    if (file_)
+      file_->put(i, matches.match);
+    else
+      memory_[i] = std::move(matches);
+  }
+  fusion::ScanMatches get(std::size_t i) const {
+    if (!file_) return memory_[i];
+    fusion::ScanMatches m;
+    m.radius_m = radius_m_;
+    m.match = file_->get<fusion::ScanMatches::Match>(i);
+    return m;
+  }
+  // In memory: frees scan i's matches (its last reader is done).
+  void release(std::size_t i) {
+    if (!file_) fusion::ScanMatches().match.swap(memory_[i].match);
+  }
+
+ private:
+  std::vector<fusion::ScanMatches> memory_;
+  std::unique_ptr<FrameFile> file_;
+  float radius_m_ = 0.f;
+};
+
 }  // namespace
 
 FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& scans,
                             const std::vector<Eigen::Isometry3d>& poses,
                             const mapping::StaticMap& map, const ImageStageResult& image,
                             const FusionStageConfig& config, const MappingStageConfig& scoring,
-                            const Progress& progress) {
+                            const Progress& progress, const std::filesystem::path& matches_file) {
   FusionStageResult r;
   const std::size_t n = scans.size();
   r.has_semantics = image.ran;
   const fusion::MapIndex index(map.points);
   constexpr std::size_t kBatch = 8;  // frames per parallel batch (progress between batches)
-  const auto inBatches = [&](const char* stage, const auto& perFrame) {
+  // perFrame(i) in parallel over batches of frames; afterBatch(b, e) then, in frame order.
+  const auto inBatches = [&](const char* stage, const auto& perFrame, const auto& afterBatch) {
     for (std::size_t b = 0; b < n; b += kBatch) {
       if (progress) progress(stage, static_cast<int>(b), static_cast<int>(n));
-      tbb::parallel_for(b, std::min(n, b + kBatch), perFrame);
+      const std::size_t e = std::min(n, b + kBatch);
+      tbb::parallel_for(b, e, perFrame);
+      afterBatch(b, e);
     }
     if (progress) progress(stage, static_cast<int>(n), static_cast<int>(n));
   };
+  const auto nothingAfter = [](std::size_t, std::size_t) {};
 
   // Every scan point's nearest point of M, found once for the accumulation, f_IWU and the
   // per-scan outputs (each takes the match within its own radius; counted in the IWU time).
@@ -54,13 +97,17 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
                 static_cast<float>(config.accumulation.max_correspondence_m),
                 static_cast<float>(config.semantics.correspondence_m),
                 static_cast<float>(config.moving.no_correspondence_m)});
-  std::vector<fusion::ScanMatches> matches(n);
+  MatchStore matches(n, matches_file);
   tbb::task_arena arena(config.iwu.num_threads > 0 ? config.iwu.num_threads
                                                    : tbb::task_arena::automatic);
   arena.execute([&] {
-    inBatches("matching", [&](std::size_t i) {
-      matches[i] = fusion::matchScan(index, *scans.scan(i), poses[i].cast<float>(), match_radius_m);
-    });
+    inBatches(
+        "matching",
+        [&](std::size_t i) {
+          matches.put(
+              i, fusion::matchScan(index, *scans.scan(i), poses[i].cast<float>(), match_radius_m));
+        },
+        nothingAfter);
   });
   const double match_s = secondsSince(t0);
 
@@ -69,7 +116,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
   if (r.has_semantics && config.accumulate)
     for (std::size_t i = 0; i < n; ++i)
-      accumulator.addScan(*scans.scan(i), image.lifted[i], matches[i]);
+      accumulator.addScan(*scans.scan(i), image.lifted[i], matches.get(i));
   r.map_labels = accumulator.labels();
   r.accumulate_s = secondsSince(t0);
 
@@ -84,7 +131,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
   for (std::size_t i = 0; i < n; ++i) {
     if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
-    iwu.addScan(*scans.scan(i), poses[i], matches[i]);
+    iwu.addScan(*scans.scan(i), poses[i], matches.get(i));
   }
   if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
   r.static_probability = iwu.probability();
@@ -107,41 +154,47 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   const std::vector<uint16_t> no_labels;
   r.labels.resize(n);
   r.moving.resize(n);
-  std::vector<std::vector<uint16_t>> propagated(n);
+  std::vector<std::vector<uint16_t>> propagated(kBatch);  // of the batch, until it is scored
   // Frames are independent: in parallel (the map index is read-only).
   const auto frameOutputs = [&](std::size_t i) {
     const auto scan = scans.scan(i);
     outputs::MapReadout read = outputs::readOffMaps(
-        *scan, poses[i], index, matches[i], r.in_refined, from_map ? &r.map_labels : nullptr,
+        *scan, poses[i], index, matches.get(i), r.in_refined, from_map ? &r.map_labels : nullptr,
         from_map ? image.lifted[i] : no_labels, config.semantics,
         config.moving.no_correspondence_m);
-    fusion::ScanMatches().match.swap(matches[i].match);  // no longer needed: free it
+    matches.release(i);
+    std::vector<uint16_t>& scan_propagated = propagated[i % kBatch];
     if (from_map) {  // per-scan semantics: off the propagated map M and off M_refined
-      propagated[i] = std::move(read.propagated);
+      scan_propagated = std::move(read.propagated);
       r.labels[i] = std::move(read.refined);
     } else if (r.has_semantics) {
-      propagated[i] = r.labels[i] = image.lifted[i];  // ablation: the scan's own labels
+      scan_propagated = r.labels[i] = image.lifted[i];  // ablation: the scan's own labels
     } else {
-      propagated[i].assign(scan->size(), 0);
+      scan_propagated.assign(scan->size(), 0);
       r.labels[i].assign(scan->size(), 0);
     }
     r.moving[i] = outputs::movingFromCandidates(*scan, read.candidate, config.moving);
     outputs::labelMovingPoints(*scan, r.moving[i], r.labels[i], config.moving);
   };
-  inBatches("outputs", frameOutputs);
-  r.outputs_s = secondsSince(t0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t points = r.moving[i].size();  // one flag per scan point
-    if (points == 0) continue;                      // a skipped frame: its labels cannot be checked
-    const auto gt = seq.labels(i);
-    if (!gt || gt->size() != points) continue;
-    r.has_scores = true;
-    if (r.has_semantics) {
-      score(propagated[i], *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);
-      score(r.labels[i], *gt, image.in_view[i], r.final_all, r.final_in_view);
+  // Scored in frame order after each batch (the propagated labels are not kept).
+  const auto scoreBatch = [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      std::vector<uint16_t> scan_propagated;
+      scan_propagated.swap(propagated[i % kBatch]);
+      const std::size_t points = r.moving[i].size();  // one flag per scan point
+      if (points == 0) continue;  // a skipped frame: its labels cannot be checked
+      const auto gt = seq.labels(i);
+      if (!gt || gt->size() != points) continue;
+      r.has_scores = true;
+      if (r.has_semantics) {
+        score(scan_propagated, *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);
+        score(r.labels[i], *gt, image.in_view[i], r.final_all, r.final_in_view);
+      }
+      r.mos.addFlags(r.moving[i], *gt);
     }
-    r.mos.addFlags(r.moving[i], *gt);
-  }
+  };
+  inBatches("outputs", frameOutputs, scoreBatch);
+  r.outputs_s = secondsSince(t0);
   r.map_scores =
       scoreMap(seq, scans, poses, refined_points, scoring, r.has_map_scores, r.parked_kept_pct);
   return r;

@@ -11,6 +11,7 @@
 // moving objects with the MOS IoU; M_refined with the DynamicMap SA / DA.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 #include "unilips/eval/dynamic_map.hpp"
@@ -60,11 +61,14 @@ struct FusionStageResult {
 };
 
 // scans / poses: the deskewed scans and refined poses T'; map: M; image: the lifted labels
-// (image.ran = false: no semantics, moving objects and M_refined only).
+// (image.ran = false: no semantics, moving objects and M_refined only). matches_file: where
+// each scan point's nearest map point is kept between the search and its readers (8 bytes per
+// scan point of the log; removed at the end); empty = in memory.
 FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& scans,
                             const std::vector<Eigen::Isometry3d>& poses,
                             const mapping::StaticMap& map, const ImageStageResult& image,
                             const FusionStageConfig& config, const MappingStageConfig& scoring,
-                            const Progress& progress = {});
+                            const Progress& progress = {},
+                            const std::filesystem::path& matches_file = {});
 
 }  // namespace unilips::pipeline

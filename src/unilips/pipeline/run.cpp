@@ -1,6 +1,7 @@
 #include "unilips/pipeline/run.hpp"
 
 #include <fmt/format.h>
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -113,6 +114,12 @@ std::string memoryNote() {
                      : fmt::format("  memory: resident {} MB, peak {} MB\n", rss, peak);
 }
 
+// Frees per-scan arrays no later stage reads (a vector's clear keeps its capacity).
+template <class T>
+void release(std::vector<std::vector<T>>& per_scan) {
+  std::vector<std::vector<T>>().swap(per_scan);
+}
+
 }  // namespace
 
 RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const RunConfig& config,
@@ -159,6 +166,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     return true;
   };
   const auto finish = [&](Stage stage, const std::string& log_lines) {
+    ::malloc_trim(0);  // the stage's freed memory back to the system: resident says what is held
     stamp.key = keys[stage];
     stamp.log += log_lines + memoryNote();
     io::writeTextAtomic(tmp / "log.txt", stamp.log);
@@ -200,6 +208,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     saveMappingState(statePath(tmp, kMapping), stamp, mapped);
   }
   const auto& T_world_scan = mapped.refined.T_world_scan;
+  release(lidar.moving);  // f_mos's flags: read by the mapping stage only
 
   ImageStageResult lifted;
   if (!skipped(kImage, loadImageState(statePath(tmp, kImage), keys[kImage], lifted))) {
@@ -218,12 +227,14 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     begin(kFusion, {"labels", "mos", "map/refined.ply"});
     needScans();
     fused = runFusion(*seq, scans, T_world_scan, mapped.map, lifted, config.fusion, config.mapping,
-                      progress);
+                      progress, tmp / "state" / "matches.tmp");
     writeFusionOutputs(tmp, *seq, mapped.map, fused);
     addFusionMetrics(fused, stamp.metrics);
     finish(kFusion, fusionLogLines(fused));
     saveFusionState(statePath(tmp, kFusion), stamp, fused);
   }
+
+  release(lifted.in_view);  // read by the fusion's scoring only
 
   BoxesStageResult boxed;
   if (!skipped(kBoxes, loadBoxesState(statePath(tmp, kBoxes), keys[kBoxes], boxed))) {
@@ -240,6 +251,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   if (!skipped(kDensify, loadStampOnly(statePath(tmp, kDensify), keys[kDensify]))) {
     begin(kDensify, {"dense"});
     needScans();
+    release(lifted.lifted);
     const DensifyStageResult dense =
         runDensify(*seq, scans, T_world_scan, mapped.map.points, fused.map_labels, fused.in_refined,
                    fused.labels, fused.moving, boxed.tracks, config.densify, tmp, progress);

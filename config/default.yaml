@@ -137,6 +137,7 @@ densify:                  # dense scans and depth maps (§3.4; src/unilips/outpu
   cull_per_camera: true   # ours: depth maps cull again about each camera centre
   depth_window_half_px: 2 # ours: and over a sliding 5x5 window in the image (0 = off)
   max_range_m: 250        # map points farther from the sensor are not used, m
+  skip_hidden_blocks: true  # skip 2 m map blocks hidden whole behind nearer points (same output, faster)
   culling_rule: adaptive  # paper: r <= r_min + base_m + alpha r; also none | fixed | zbuffer
   azimuth_bin_deg: 0.2    # spherical bins (the paper gives none), deg
   elevation_bin_deg: 0.2

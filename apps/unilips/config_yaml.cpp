@@ -86,6 +86,8 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
        {"cull_per_camera", [&](const YAML::Node& n) { d.cull_per_camera = n.as<bool>(); }},
        {"depth_window_half_px", [&](const YAML::Node& n) { d.depth_window_half_px = n.as<int>(); }},
        {"max_range_m", [&](const YAML::Node& n) { d.frame.max_range_m = n.as<double>(); }},
+       {"skip_hidden_blocks",
+        [&](const YAML::Node& n) { d.frame.skip_hidden_blocks = n.as<bool>(); }},
        {"culling_rule",
         [&](const YAML::Node& n) {
           const auto v = n.as<std::string>();

@@ -1,3 +1,3 @@
 unilips_test(test_densify
-  SOURCES test_occlusion_culling.cpp test_dense_frame.cpp test_depth_map.cpp
+  SOURCES test_occlusion_culling.cpp test_dense_frame.cpp test_depth_map.cpp test_hidden_blocks.cpp
   DEPS unilips::densify)

@@ -1,6 +1,6 @@
 # densify module (§3.4): static map around each pose + moving objects -> adaptive spherical
 # occlusion culling -> dense scans and depth maps. Namespace unilips::densify.
 unilips_module(densify
-  SOURCES occlusion_culling.cpp dense_frame.cpp depth_map.cpp
+  SOURCES occlusion_culling.cpp static_map_tiles.cpp hidden_blocks.cpp dense_frame.cpp depth_map.cpp
   DEPS unilips::core opencv::core
   PRIVATE_DEPS TBB::tbb)

@@ -8,41 +8,9 @@
 #include <vector>
 
 #include "unilips/outputs/densify/occlusion_culling.hpp"
+#include "unilips/outputs/densify/static_map_tiles.hpp"
 
 namespace unilips::densify {
-
-// Map points cropped around one pose, in the sensor frame.
-struct MapCrop {
-  std::vector<Eigen::Vector3f> points_sensor;
-  std::vector<uint16_t> labels;   // SemanticKITTI ids, one per point
-  std::vector<uint32_t> indices;  // index of each point in the map as it was given
-};
-
-// The static map cut into square tiles on the world x-y plane, so that the points within a
-// range of a pose are found by visiting the few tiles that meet the disc rather than every point.
-class StaticMapTiles {
- public:
-  // labels: one per point, or empty (then every label is 0). tile_m: tile side, m. Throws
-  // std::invalid_argument on a size mismatch, tile_m <= 0 or more than 2^32 - 1 points.
-  explicit StaticMapTiles(std::vector<Eigen::Vector3f> points_world,
-                          std::vector<uint16_t> labels = {}, double tile_m = 25.0);
-
-  // The map points p with |p - t| <= max_range_m (3D Euclidean, t = the sensor position in the
-  // world), in the sensor frame, ordered by tile then by original index. The selection is
-  // exactly that of a brute-force crop computing (p.cast<double>() - t).squaredNorm() <= R^2.
-  MapCrop gather(const Eigen::Isometry3d& T_world_lidar, double max_range_m) const;
-
-  std::size_t size() const { return points_.size(); }
-  std::size_t tileCount() const { return tile_keys_.size(); }
-
- private:
-  double tile_m_;
-  std::vector<Eigen::Vector3f> points_;  // sorted by tile
-  std::vector<uint16_t> labels_;         // sorted like points_
-  std::vector<uint32_t> original_;       // original index of each sorted point
-  std::vector<int64_t> tile_keys_;       // sorted keys of the non-empty tiles
-  std::vector<uint32_t> tile_begin_;     // tile k holds points [tile_begin_[k], tile_begin_[k+1])
-};
 
 // A tracked moving object at this frame's time: its accumulated points in its box frame and the
 // box pose in the sensor frame at this time.
@@ -55,6 +23,10 @@ struct PlacedObject {
 struct DenseFrameConfig {
   double max_range_m = 250;  // map and object points farther from the sensor are dropped, m
   CullingConfig culling;
+  // Map blocks hidden whole behind nearer points are skipped before their points are culled one
+  // by one (StaticMapTiles::gatherVisible): the same dense frame, faster; false = every map
+  // point in range goes through the culling (for comparison).
+  bool skip_hidden_blocks = true;
 };
 
 enum class PointSource : uint8_t { raw = 0, map = 1, object = 2 };

@@ -1,0 +1,181 @@
+#include "unilips/outputs/densify/static_map_tiles.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <tuple>
+
+namespace unilips::densify {
+namespace {
+
+constexpr int64_t kTileLimit = int64_t{1} << 30;  // tile indices are clamped to +-2^30
+constexpr int64_t kNotFinite = std::numeric_limits<int64_t>::max();
+
+int64_t tileIndex(double coordinate, double inv_tile) {
+  const double f = std::floor(coordinate * inv_tile);
+  return static_cast<int64_t>(
+      std::clamp(f, -static_cast<double>(kTileLimit), static_cast<double>(kTileLimit)));
+}
+
+// Lexicographic in (ix, iy): the tiles of one ix column with consecutive iy are contiguous.
+int64_t tileKey(int64_t ix, int64_t iy) {
+  return ix * (int64_t{1} << 32) + (iy + (int64_t{1} << 31));
+}
+
+// Squared distance on the x-y plane from (x, y) to the square tile (ix, iy).
+double tileDistance2(int64_t ix, int64_t iy, double tile, double x, double y) {
+  const double x0 = static_cast<double>(ix) * tile, y0 = static_cast<double>(iy) * tile;
+  const double dx = std::max({x0 - x, 0.0, x - (x0 + tile)});
+  const double dy = std::max({y0 - y, 0.0, y - (y0 + tile)});
+  return dx * dx + dy * dy;
+}
+
+// A point's place in the sorted map: its tile, its block in the tile, its original index.
+struct Keyed {
+  int64_t tile = kNotFinite, block = 0;
+  uint32_t index = 0;
+  bool operator<(const Keyed& o) const {
+    return std::tie(tile, block, index) < std::tie(o.tile, o.block, o.index);
+  }
+};
+
+// Block key inside tile (ix, iy): (column, row) of block_m squares, then the height layer.
+int64_t blockKey(const Eigen::Vector3f& p, int64_t ix, int64_t iy, double tile, double block) {
+  const auto per_side = static_cast<int64_t>(std::ceil(tile / block - 1e-9));
+  const auto local = [&](double v, int64_t i) {
+    return std::clamp(static_cast<int64_t>(std::floor((v - static_cast<double>(i) * tile) / block)),
+                      int64_t{0}, per_side - 1);
+  };
+  const int64_t layer =
+      std::clamp(static_cast<int64_t>(std::floor(p.z() / block)), -kTileLimit, kTileLimit);
+  return (local(p.x(), ix) * per_side + local(p.y(), iy)) * (int64_t{1} << 32) +
+         (layer + (int64_t{1} << 31));
+}
+
+}  // namespace
+
+StaticMapTiles::StaticMapTiles(std::vector<Eigen::Vector3f> points, std::vector<uint16_t> labels,
+                               double tile_m, double block_m)
+    : tile_m_(tile_m) {
+  if (!(tile_m > 0.0) || !(block_m > 0.0))
+    throw std::invalid_argument("StaticMapTiles: tile_m and block_m must be > 0");
+  if (!labels.empty() && labels.size() != points.size())
+    throw std::invalid_argument("StaticMapTiles: one label per point expected");
+  if (points.size() >= std::numeric_limits<uint32_t>::max())
+    throw std::invalid_argument("StaticMapTiles: too many points");
+  const double inv_tile = 1.0 / tile_m;
+
+  // Every finite point keyed and sorted: tiles, and blocks inside them, become contiguous runs.
+  std::vector<Keyed> keyed(points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16384), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Eigen::Vector3f& p = points[i];
+      keyed[i].index = static_cast<uint32_t>(i);
+      if (!p.allFinite()) continue;
+      const int64_t ix = tileIndex(p.x(), inv_tile), iy = tileIndex(p.y(), inv_tile);
+      keyed[i].tile = tileKey(ix, iy);
+      keyed[i].block = blockKey(p, ix, iy, tile_m, block_m);
+    }
+  });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  while (!keyed.empty() && keyed.back().tile == kNotFinite) keyed.pop_back();  // dropped
+
+  points_.resize(keyed.size());
+  labels_.resize(keyed.size());
+  original_.resize(keyed.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      const uint32_t i = keyed[k].index;
+      points_[k] = points[i];
+      labels_[k] = labels.empty() ? uint16_t{0} : labels[i];
+      original_[k] = i;
+    }
+  });
+  for (std::size_t k = 0; k < keyed.size(); ++k) {
+    const bool new_tile = k == 0 || keyed[k].tile != keyed[k - 1].tile;
+    if (new_tile) {
+      tile_keys_.push_back(keyed[k].tile);
+      tile_block_.push_back(static_cast<uint32_t>(blocks_.size()));
+    }
+    if (new_tile || keyed[k].block != keyed[k - 1].block)
+      blocks_.push_back(Block{static_cast<uint32_t>(k), Eigen::Vector3f::Zero(), 0.f});
+  }
+  tile_block_.push_back(static_cast<uint32_t>(blocks_.size()));
+  // Each block's bounding sphere: the centre of its points' box, the farthest point from it.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size(), 1024), [&](const auto& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b) {
+      Eigen::Vector3f lo = points_[blocks_[b].begin], hi = lo;
+      for (uint32_t k = blocks_[b].begin; k < blockEnd(b); ++k) {
+        lo = lo.cwiseMin(points_[k]);
+        hi = hi.cwiseMax(points_[k]);
+      }
+      const Eigen::Vector3d centre = 0.5 * (lo.cast<double>() + hi.cast<double>());
+      double radius = 0;
+      for (uint32_t k = blocks_[b].begin; k < blockEnd(b); ++k)
+        radius = std::max(radius, (points_[k].cast<double>() - centre).norm());
+      blocks_[b].centre = centre.cast<float>();
+      // The float centre moved by at most half an ulp per coordinate: covered by the margin.
+      blocks_[b].radius_m = static_cast<float>(radius * (1 + 1e-6) + 1e-4);
+    }
+  });
+}
+
+std::vector<std::size_t> StaticMapTiles::tilesInRange(const Eigen::Vector3d& t, double r) const {
+  std::vector<std::size_t> tiles;
+  const double inv_tile = 1.0 / tile_m_;
+  const int64_t iy_lo = tileIndex(t.y() - r, inv_tile), iy_hi = tileIndex(t.y() + r, inv_tile);
+  for (int64_t ix = tileIndex(t.x() - r, inv_tile); ix <= tileIndex(t.x() + r, inv_tile); ++ix) {
+    auto it = std::lower_bound(tile_keys_.begin(), tile_keys_.end(), tileKey(ix, iy_lo));
+    const int64_t last = tileKey(ix, iy_hi);
+    for (; it != tile_keys_.end() && *it <= last; ++it) {
+      const int64_t iy = *it - ix * (int64_t{1} << 32) - (int64_t{1} << 31);
+      if (tileDistance2(ix, iy, tile_m_, t.x(), t.y()) <= r * r)
+        tiles.push_back(static_cast<std::size_t>(it - tile_keys_.begin()));
+    }
+  }
+  return tiles;
+}
+
+MapCrop StaticMapTiles::gather(const Eigen::Isometry3d& T_world_lidar, double max_range_m) const {
+  MapCrop crop;
+  if (!(max_range_m >= 0.0) || points_.empty()) return crop;
+  const Eigen::Vector3d t = T_world_lidar.translation();
+  const Eigen::Matrix3d R_lidar_world = T_world_lidar.rotation().transpose();
+  const double r2 = max_range_m * max_range_m;
+  const std::vector<std::size_t> tiles = tilesInRange(t, max_range_m);
+
+  // Per tile: the points in range, then concatenated in tile order.
+  std::vector<std::vector<uint32_t>> hits(tiles.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const auto& r) {
+    for (std::size_t j = r.begin(); j != r.end(); ++j) {
+      const uint32_t end = blockBegin(tile_block_[tiles[j] + 1]);
+      for (uint32_t k = blockBegin(tile_block_[tiles[j]]); k < end; ++k)
+        if ((points_[k].cast<double>() - t).squaredNorm() <= r2) hits[j].push_back(k);
+    }
+  });
+  std::vector<std::size_t> offset(tiles.size() + 1, 0);
+  for (std::size_t j = 0; j < tiles.size(); ++j) offset[j + 1] = offset[j] + hits[j].size();
+  crop.points_sensor.resize(offset.back());
+  crop.labels.resize(offset.back());
+  crop.indices.resize(offset.back());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const auto& r) {
+    for (std::size_t j = r.begin(); j != r.end(); ++j) {
+      std::size_t o = offset[j];
+      for (uint32_t k : hits[j]) {
+        const Eigen::Vector3d d = points_[k].cast<double>() - t;
+        crop.points_sensor[o] = (R_lidar_world * d).cast<float>();
+        crop.labels[o] = labels_[k];
+        crop.indices[o] = original_[k];
+        ++o;
+      }
+    }
+  });
+  return crop;
+}
+
+}  // namespace unilips::densify

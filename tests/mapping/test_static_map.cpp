@@ -121,3 +121,50 @@ TEST(StaticMap, EqualsASinglePassReference) {
     ASSERT_EQ(map.observations[k], ref[k].observations) << k;
   }
 }
+
+// Scans along a 600 m drive and back to the start (tiles are finished as the drive leaves them
+// and the return reaches the first ones again): the map equals the single pass bit for bit.
+TEST(StaticMap, ALongDriveThatComesBackEqualsASinglePass) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> u(-40.f, 40.f), h(-1.f, 3.f);
+  const std::size_t n = 60;
+  std::vector<std::vector<Eigen::Vector3f>> scans(n);
+  std::vector<std::vector<uint8_t>> moving(n);
+  std::vector<Eigen::Isometry3d> poses(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    // Out along x for 30 scans (20 m apart), then back along x 5 m to the side.
+    const double x = s < 30 ? 20.0 * s : 20.0 * (59 - s);
+    poses[s] = Eigen::Translation3d(x, s < 30 ? 0.0 : 5.0, 0.0) *
+               Eigen::AngleAxisd(s < 30 ? 0.0 : 3.1, Eigen::Vector3d::UnitZ());
+    for (int i = 0; i < 4000; ++i) {
+      // A fixed world lattice near the road (shared voxels between scans) plus scan noise.
+      scans[s].emplace_back(u(rng), u(rng), h(rng));
+      moving[s].push_back(i % 11 == 0);
+    }
+  }
+  // The reference, as in EqualsASinglePassReference.
+  std::map<std::tuple<int, int, int>, std::size_t> index;
+  std::vector<std::tuple<Eigen::Vector3d, uint32_t, uint32_t, uint32_t>> ref;  // sum, n, obs, last
+  for (std::size_t s = 0; s < n; ++s)
+    for (std::size_t i = 0; i < scans[s].size(); ++i) {
+      if (moving[s][i]) continue;
+      const Eigen::Vector3d p = poses[s] * scans[s][i].cast<double>();
+      const Eigen::Vector3i v = (p * 2.0).array().floor().cast<int>();
+      const auto [it, fresh] = index.try_emplace({v.x(), v.y(), v.z()}, ref.size());
+      if (fresh) ref.emplace_back(Eigen::Vector3d::Zero(), 0, 0, 0);
+      auto& [sum, count, obs, last] = ref[it->second];
+      sum += p;
+      ++count;
+      if (obs == 0 || last != s) ++obs, last = static_cast<uint32_t>(s);
+    }
+  const auto map = mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses, 0.5);
+  ASSERT_EQ(map.points.size(), ref.size());
+  std::size_t revisited = 0;
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    const auto& [sum, count, obs, last] = ref[k];
+    ASSERT_EQ(map.points[k], (sum / count).cast<float>().eval()) << k;
+    ASSERT_EQ(map.observations[k], obs) << k;
+    revisited += obs > 1 && last >= 30 && map.points[k].x() < 100.f;
+  }
+  EXPECT_GT(revisited, 100u);  // voxels of the first tiles seen again on the way back
+}

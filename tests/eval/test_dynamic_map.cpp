@@ -44,6 +44,27 @@ TEST(EvaluateDynamicMap, HandBuiltMap) {
   EXPECT_DOUBLE_EQ(wide.ha_pct, 75.0);
 }
 
+// Scored in parts (one point at a time, two sets against one map) as scored whole.
+TEST(DynamicMapScorer, PartsAddUpToTheWholeScore) {
+  const GtMap gt;
+  const Cloud out{{0, 0, 0.01f}, {1.03f, 0, 0}, {2.2f, 0, 0}, {1, 5, 0.02f}, {10, 10, 10}};
+  const unilips::eval::DynamicMapScorer scorer(out);
+  unilips::eval::MapScores parts, statics;
+  for (std::size_t i = 0; i < gt.points.size(); ++i) {
+    scorer.add({gt.points[i]}, {gt.dynamic[i]}, parts);
+    if (!gt.dynamic[i]) scorer.add({gt.points[i]}, {0}, statics);
+  }
+  EXPECT_EQ(parts.static_kept, 2);
+  EXPECT_EQ(parts.dynamic_removed, 3);
+  EXPECT_DOUBLE_EQ(parts.sa_pct, 50.0);
+  EXPECT_DOUBLE_EQ(parts.da_pct, 75.0);
+  EXPECT_DOUBLE_EQ(parts.ha_pct, 60.0);
+  EXPECT_DOUBLE_EQ(statics.sa_pct, 50.0);
+  EXPECT_DOUBLE_EQ(statics.da_pct, 100.0);  // no dynamic points: the empty-class rule
+  EXPECT_THROW(scorer.add({gt.points[0]}, {}, parts), std::invalid_argument);
+  EXPECT_THROW(unilips::eval::DynamicMapScorer(out, -1.0), std::invalid_argument);
+}
+
 TEST(EvaluateDynamicMap, ExtremeMaps) {
   const GtMap gt;
   // Output = GT: everything kept -> SA 100, DA 0, AA 0, HA 0.

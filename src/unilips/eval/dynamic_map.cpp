@@ -25,6 +25,54 @@ double harmonicAccuracyPct(double sa_pct, double da_pct) {
   return sum > 0.0 ? 2.0 * sa_pct * da_pct / sum : 0.0;
 }
 
+struct DynamicMapScorer::Impl {
+  core::KdTree tree;
+  double max_sq;
+};
+
+DynamicMapScorer::DynamicMapScorer(std::vector<Eigen::Vector3f> output_map, double min_dis_m) {
+  if (!(min_dis_m >= 0.0))
+    throw std::invalid_argument("evaluateDynamicMap: min_dis_m must be >= 0");
+  // An empty map: nearest() reports index == size(), nothing is kept.
+  impl_ = std::make_unique<Impl>(Impl{core::KdTree(std::move(output_map)), min_dis_m * min_dis_m});
+}
+
+DynamicMapScorer::~DynamicMapScorer() = default;
+
+void DynamicMapScorer::add(const std::vector<Eigen::Vector3f>& gt_points,
+                           const std::vector<uint8_t>& gt_dynamic, MapScores& s) const {
+  if (gt_points.size() != gt_dynamic.size())
+    throw std::invalid_argument("evaluateDynamicMap: " + std::to_string(gt_points.size()) +
+                                " GT points for " + std::to_string(gt_dynamic.size()) +
+                                " dynamic flags");
+  const core::KdTree& tree = impl_->tree;
+  MapScores part;
+  for (size_t i = 0; i < gt_points.size(); ++i) {
+    const core::Neighbor nb = tree.nearest(gt_points[i]);
+    const bool kept =
+        nb.index < tree.size() && static_cast<double>(nb.distance_sq) <= impl_->max_sq;
+    if (gt_dynamic[i] != 0) {
+      ++part.dynamic_total;
+      if (!kept) ++part.dynamic_removed;
+    } else {
+      ++part.static_total;
+      if (kept) ++part.static_kept;
+    }
+  }
+  merge(part, s);
+}
+
+void DynamicMapScorer::merge(const MapScores& part, MapScores& s) {
+  s.static_total += part.static_total;
+  s.static_kept += part.static_kept;
+  s.dynamic_total += part.dynamic_total;
+  s.dynamic_removed += part.dynamic_removed;
+  s.sa_pct = ratioPct(s.static_kept, s.static_total);
+  s.da_pct = ratioPct(s.dynamic_removed, s.dynamic_total);
+  s.aa_pct = associatedAccuracyPct(s.sa_pct, s.da_pct);
+  s.ha_pct = harmonicAccuracyPct(s.sa_pct, s.da_pct);
+}
+
 MapScores evaluateDynamicMap(const std::vector<Eigen::Vector3f>& gt_points,
                              const std::vector<uint8_t>& gt_dynamic,
                              const std::vector<Eigen::Vector3f>& output_map, double min_dis_m) {
@@ -32,27 +80,8 @@ MapScores evaluateDynamicMap(const std::vector<Eigen::Vector3f>& gt_points,
     throw std::invalid_argument("evaluateDynamicMap: " + std::to_string(gt_points.size()) +
                                 " GT points for " + std::to_string(gt_dynamic.size()) +
                                 " dynamic flags");
-  if (!(min_dis_m >= 0.0))
-    throw std::invalid_argument("evaluateDynamicMap: min_dis_m must be >= 0");
-
   MapScores s;
-  const core::KdTree tree(output_map);  // empty map: nearest() reports index == size()
-  const double max_sq = min_dis_m * min_dis_m;
-  for (size_t i = 0; i < gt_points.size(); ++i) {
-    const core::Neighbor nb = tree.nearest(gt_points[i]);
-    const bool kept = nb.index < tree.size() && static_cast<double>(nb.distance_sq) <= max_sq;
-    if (gt_dynamic[i] != 0) {
-      ++s.dynamic_total;
-      if (!kept) ++s.dynamic_removed;
-    } else {
-      ++s.static_total;
-      if (kept) ++s.static_kept;
-    }
-  }
-  s.sa_pct = ratioPct(s.static_kept, s.static_total);
-  s.da_pct = ratioPct(s.dynamic_removed, s.dynamic_total);
-  s.aa_pct = associatedAccuracyPct(s.sa_pct, s.da_pct);
-  s.ha_pct = harmonicAccuracyPct(s.sa_pct, s.da_pct);
+  DynamicMapScorer(output_map, min_dis_m).add(gt_points, gt_dynamic, s);
   return s;
 }
 

@@ -6,6 +6,7 @@
 //   AA = sqrt(SA * DA), HA = 2 * SA * DA / (SA + DA) (0 when SA + DA = 0); all in %.
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace unilips::eval {
@@ -32,6 +33,27 @@ MapScores evaluateDynamicMap(const std::vector<Eigen::Vector3f>& gt_points,
                              const std::vector<uint8_t>& gt_dynamic,
                              const std::vector<Eigen::Vector3f>& output_map,
                              double min_dis_m = 0.05);
+
+// The same scores with the ground truth given a part at a time (e.g. scan by scan, so the
+// ground-truth map of a long log is never held whole): one search structure over the output map,
+// any number of score sets counted against it.
+class DynamicMapScorer {
+ public:
+  // Throws std::invalid_argument when min_dis_m < 0.
+  DynamicMapScorer(std::vector<Eigen::Vector3f> output_map, double min_dis_m = 0.05);
+  ~DynamicMapScorer();
+  // Counts gt_points (gt_dynamic[i] != 0: dynamic) into `scores` and brings its percentages up to
+  // date. Safe from several threads at once (with different `scores`). Throws
+  // std::invalid_argument when the sizes differ.
+  void add(const std::vector<Eigen::Vector3f>& gt_points, const std::vector<uint8_t>& gt_dynamic,
+           MapScores& scores) const;
+  // The counts of `part` added to `total`, percentages brought up to date.
+  static void merge(const MapScores& part, MapScores& total);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // The combined scores from SA and DA in % (AA, HA as above); exposed so published (SA, DA)
 // pairs can be checked against their AA.

@@ -135,7 +135,8 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
       });
     }
   }
-  StaticMap kept;
+  // Compacted in place (a second copy of the map would double its memory).
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!ground[i]) ++result.tested;
     const auto observed = static_cast<float>(map.observations[i]);
@@ -144,10 +145,12 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
       ++result.removed;
       continue;
     }
-    kept.points.push_back(map.points[i]);
-    kept.observations.push_back(map.observations[i]);
+    map.points[kept] = map.points[i];
+    map.observations[kept] = map.observations[i];
+    ++kept;
   }
-  map = std::move(kept);
+  map.points.resize(kept);
+  map.observations.resize(kept);
   return result;
 }
 

@@ -140,7 +140,7 @@ namespace {
 
 TEST(DropShortLivedMovable, OnlyMovableStaticPointsSeenByFewScans) {
   const std::vector<uint16_t> labels = {10, 10, 30, 50, 40, 252, 0};  // car, car, person, ...
-  const std::vector<std::size_t> seen = {1, 9, 2, 1, 1, 2, 1};
+  const std::vector<uint32_t> seen = {1, 9, 2, 1, 1, 2, 1};
   std::vector<uint8_t> is_static = {1, 1, 1, 1, 1, 1, 1};
   EXPECT_EQ(dropShortLivedMovable(labels, seen, 2, is_static), 3u);
   EXPECT_EQ(is_static, (std::vector<uint8_t>{0, 1, 0, 1, 1, 0, 1}));  // building, road, 0 stay

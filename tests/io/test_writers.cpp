@@ -167,6 +167,25 @@ TEST(AtomicFile, LeavesNoTemporaryAndReplacesContent) {
   EXPECT_EQ(listTree(tmp.path()), (std::vector<std::string>{"out", "out/run.yaml"}));
 }
 
+TEST(AtomicFile, APieceWiseWriteAppearsOnlyWhenCommitted) {
+  TempDir tmp;
+  {
+    AtomicFileWriter w(tmp / "state/a.bin");
+    w.write("abc", 3);
+    w.write("", 0);
+    w.write("defg", 4);
+    EXPECT_FALSE(fs::exists(tmp / "state/a.bin"));  // not before commit
+    w.commit();
+    EXPECT_THROW(w.write("x", 1), std::logic_error);
+  }
+  EXPECT_EQ(readFileBytes(tmp / "state/a.bin"), "abcdefg");
+  {
+    AtomicFileWriter w(tmp / "state/b.bin");  // destroyed uncommitted: nothing stays behind
+    w.write("abc", 3);
+  }
+  EXPECT_EQ(listTree(tmp.path()), (std::vector<std::string>{"state", "state/a.bin"}));
+}
+
 TEST(AtomicFile, FailedWriteThrowsAndLeavesNothing) {
   TempDir tmp;
   // The parent "folder" is a regular file: the folder cannot be created (works even as root).

@@ -162,7 +162,7 @@ std::vector<uint8_t> StaticProbability::isStatic() const {
 namespace unilips::fusion {
 
 std::size_t dropShortLivedMovable(const std::vector<uint16_t>& labels,
-                                  const std::vector<std::size_t>& observations,
+                                  const std::vector<uint32_t>& observations,
                                   std::size_t max_observations, std::vector<uint8_t>& is_static) {
   if (labels.size() != is_static.size() || observations.size() != is_static.size())
     throw std::invalid_argument("dropShortLivedMovable: labels, observations and flags differ");

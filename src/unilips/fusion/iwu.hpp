@@ -125,7 +125,7 @@ namespace unilips::fusion {
 // every scan that passes it. 0 = off. Returns the number of points dropped. Throws
 // std::invalid_argument on mismatched sizes.
 std::size_t dropShortLivedMovable(const std::vector<uint16_t>& labels,
-                                  const std::vector<std::size_t>& observations,
+                                  const std::vector<uint32_t>& observations,
                                   std::size_t max_observations, std::vector<uint8_t>& is_static);
 
 }  // namespace unilips::fusion

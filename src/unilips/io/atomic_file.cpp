@@ -24,23 +24,49 @@ namespace {
 
 }  // namespace
 
-void writeFileAtomic(const fs::path& path, const void* data, std::size_t bytes) {
-  const fs::path parent = path.parent_path();
+AtomicFileWriter::AtomicFileWriter(fs::path path)
+    : path_(std::move(path)), tmp_(path_.string() + ".tmp." + std::to_string(::getpid())) {
+  const fs::path parent = path_.parent_path();
   if (!parent.empty()) {
     std::error_code ec;
     fs::create_directories(parent, ec);
-    if (ec) fail(path, {}, "cannot create folder " + parent.string() + ": " + ec.message());
+    if (ec) fail(path_, {}, "cannot create folder " + parent.string() + ": " + ec.message());
   }
-  const fs::path tmp = fs::path(path.string() + ".tmp." + std::to_string(::getpid()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) fail(path, {}, std::strerror(errno));
-  const bool written = bytes == 0 || std::fwrite(data, 1, bytes, f) == bytes;
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (file_ == nullptr) fail(path_, {}, std::strerror(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (file_ == nullptr) return;
+  std::fclose(file_);
+  std::error_code ignored;
+  fs::remove(tmp_, ignored);
+}
+
+void AtomicFileWriter::write(const void* data, std::size_t bytes) {
+  if (file_ == nullptr) throw std::logic_error(path_.string() + ": written after commit");
+  if (bytes == 0 || std::fwrite(data, 1, bytes, file_) == bytes) return;
   const int write_errno = errno;
-  const bool closed = std::fclose(f) == 0;  // fclose flushes
-  if (!written || !closed) fail(path, tmp, std::strerror(written ? errno : write_errno));
+  std::fclose(file_);
+  file_ = nullptr;
+  fail(path_, tmp_, std::strerror(write_errno));
+}
+
+void AtomicFileWriter::commit() {
+  if (file_ == nullptr) throw std::logic_error(path_.string() + ": committed twice");
+  const bool closed = std::fclose(file_) == 0;  // fclose flushes
+  const int close_errno = errno;
+  file_ = nullptr;
+  if (!closed) fail(path_, tmp_, std::strerror(close_errno));
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail(path, tmp, "rename: " + ec.message());
+  fs::rename(tmp_, path_, ec);
+  if (ec) fail(path_, tmp_, "rename: " + ec.message());
+}
+
+void writeFileAtomic(const fs::path& path, const void* data, std::size_t bytes) {
+  AtomicFileWriter writer(path);
+  writer.write(data, bytes);
+  writer.commit();
 }
 
 void writeTextAtomic(const fs::path& path, std::string_view text) {

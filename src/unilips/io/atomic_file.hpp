@@ -4,10 +4,28 @@
 // failed write leaves nothing behind. Parent folders are created. No fsync: we guard against
 // crashes of our process, not of the machine.
 #include <cstddef>
+#include <cstdio>
 #include <filesystem>
 #include <string_view>
 
 namespace unilips::io {
+
+// The same written a piece at a time (a file too big to assemble in memory first): nothing
+// appears under <path> until commit(); a writer destroyed uncommitted removes its temporary.
+// Every member throws std::runtime_error naming <path> on failure (the temporary removed).
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::filesystem::path path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  void write(const void* data, std::size_t bytes);
+  void commit();
+
+ private:
+  std::filesystem::path path_, tmp_;
+  std::FILE* file_ = nullptr;
+};
 
 // Throws std::runtime_error naming <path> when the folder cannot be created or the write or
 // rename fails; the temporary file is removed first.

@@ -111,40 +111,42 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   });
   const double match_s = secondsSince(t0);
 
-  // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
-  t0 = Clock::now();
-  fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
-  if (r.has_semantics && config.accumulate)
-    for (std::size_t i = 0; i < n; ++i)
-      accumulator.addScan(*scans.scan(i), image.lifted[i], matches.get(i));
-  r.map_labels = accumulator.labels();
-  r.accumulate_s = secondsSince(t0);
+  {  // the per-map-point counts and the IWU state are freed before the outputs
+    // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
+    t0 = Clock::now();
+    fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
+    if (r.has_semantics && config.accumulate)
+      for (std::size_t i = 0; i < n; ++i)
+        accumulator.addScan(*scans.scan(i), image.lifted[i], matches.get(i));
+    r.map_labels = accumulator.labels();
+    r.accumulate_s = secondsSince(t0);
 
-  // Algorithm 1 over the map.
-  t0 = Clock::now();
-  if (r.has_semantics && config.accumulate && config.propagate)
-    r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
-  r.propagate_s = secondsSince(t0);
+    // Algorithm 1 over the map.
+    t0 = Clock::now();
+    if (r.has_semantics && config.accumulate && config.propagate)
+      r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
+    r.propagate_s = secondsSince(t0);
 
-  // f_IWU over all scans -> M_refined.
-  t0 = Clock::now();
-  fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
-    iwu.addScan(*scans.scan(i), poses[i], matches.get(i));
+    // f_IWU over all scans -> M_refined.
+    t0 = Clock::now();
+    fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
+      iwu.addScan(*scans.scan(i), poses[i], matches.get(i));
+    }
+    if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
+    r.static_probability = iwu.probability();
+    r.in_refined = iwu.isStatic();
   }
-  if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
-  r.static_probability = iwu.probability();
-  r.in_refined = iwu.isStatic();
-  std::vector<std::size_t> observations(map.points.size());
-  for (std::size_t m = 0; m < observations.size(); ++m)
-    observations[m] = m < map.observations.size() ? map.observations[m] : 0;
-  fusion::dropShortLivedMovable(r.map_labels, observations, config.drop_movable_max_observations,
-                                r.in_refined);
-  std::vector<Eigen::Vector3f> refined_points;
-  for (std::size_t m = 0; m < map.points.size(); ++m)
-    if (r.in_refined[m]) refined_points.push_back(map.points[m]);
-  r.refined_points = refined_points.size();
+  if (map.observations.size() == map.points.size()) {
+    fusion::dropShortLivedMovable(r.map_labels, map.observations,
+                                  config.drop_movable_max_observations, r.in_refined);
+  } else {  // a map without counts (built elsewhere): each point counts as seen by none
+    fusion::dropShortLivedMovable(r.map_labels, std::vector<uint32_t>(map.points.size(), 0),
+                                  config.drop_movable_max_observations, r.in_refined);
+  }
+  r.refined_points =
+      static_cast<std::size_t>(std::count(r.in_refined.begin(), r.in_refined.end(), 1));
   r.iwu_s = match_s + secondsSince(t0);
 
   // Outputs per scan (§3.4), scored against the truth when the log has labels. M_refined is
@@ -195,8 +197,12 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   };
   inBatches("outputs", frameOutputs, scoreBatch);
   r.outputs_s = secondsSince(t0);
-  r.map_scores =
-      scoreMap(seq, scans, poses, refined_points, scoring, r.has_map_scores, r.parked_kept_pct);
+  std::vector<Eigen::Vector3f> refined_points;
+  refined_points.reserve(r.refined_points);
+  for (std::size_t m = 0; m < map.points.size(); ++m)
+    if (r.in_refined[m]) refined_points.push_back(map.points[m]);
+  r.map_scores = scoreMap(seq, scans, poses, std::move(refined_points), scoring, r.has_map_scores,
+                          r.parked_kept_pct);
   return r;
 }
 

@@ -10,16 +10,15 @@
 namespace unilips::pipeline {
 eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
                          const std::vector<Eigen::Isometry3d>& poses,
-                         const std::vector<Eigen::Vector3f>& map_points,
-                         const MappingStageConfig& config, bool& has_labels,
-                         double& parked_kept_pct) {
+                         std::vector<Eigen::Vector3f> map_points, const MappingStageConfig& config,
+                         bool& has_labels, double& parked_kept_pct) {
   // Scan by scan, in parallel batches (counts are integers: the order does not matter), so the
   // ground-truth map of the log is never held whole.
   has_labels = false;
   std::size_t first = 0;  // no labels at all (the usual log): no search structure is built
   while (first < scans.size() && !seq.labels(first)) ++first;
   if (first == scans.size()) return {};
-  const eval::DynamicMapScorer scorer(map_points, config.eval_min_dis_m);
+  const eval::DynamicMapScorer scorer(std::move(map_points), config.eval_min_dis_m);
   eval::MapScores all, parked;
   constexpr std::size_t kBatch = 16;
   struct Part {

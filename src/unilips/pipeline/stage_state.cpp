@@ -1,5 +1,6 @@
 #include "unilips/pipeline/stage_state.hpp"
 
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
@@ -15,19 +16,21 @@ constexpr char kMagic[] = "unilips-state";
 constexpr uint32_t kFormatVersion = 1;
 
 // Plain-data values and vectors of them, as their bytes (the file is read back by the same build
-// on the same machine; the key includes the unilips state version).
+// on the same machine; the key includes the unilips state version). Written and read through the
+// file a piece at a time: a checkpoint of a long log (hundreds of MB) is never assembled in memory.
 class Writer {
  public:
+  explicit Writer(const fs::path& path) : out_(path) {}
   template <class T>
   void pod(const T& v) {
     static_assert(std::is_standard_layout_v<T>);
-    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    out_.write(&v, sizeof(T));
   }
   template <class T>
   void vec(const std::vector<T>& v) {
     static_assert(std::is_standard_layout_v<T>);
     pod<uint64_t>(v.size());
-    buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    out_.write(v.data(), v.size() * sizeof(T));
   }
   template <class T>
   void vecs(const std::vector<std::vector<T>>& v) {
@@ -36,21 +39,27 @@ class Writer {
   }
   void str(const std::string& s) {
     pod<uint64_t>(s.size());
-    buf_ += s;
+    out_.write(s.data(), s.size());
   }
   void poses(const std::vector<Eigen::Isometry3d>& v) {
     pod<uint64_t>(v.size());
     for (const auto& T : v) pod(T.matrix());
   }
-  const std::string& bytes() const { return buf_; }
+  void commit() { out_.commit(); }
 
  private:
-  std::string buf_;
+  io::AtomicFileWriter out_;
 };
 
 class Reader {
  public:
-  explicit Reader(std::string bytes) : buf_(std::move(bytes)) {}
+  explicit Reader(const fs::path& path) : left_(fs::file_size(path)) {  // throws on a folder
+    file_ = std::fopen(path.c_str(), "rb");
+    if (!file_) throw std::runtime_error("cannot open");
+  }
+  ~Reader() { std::fclose(file_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
   template <class T>
   void pod(T& v) {
     take(&v, sizeof(T));
@@ -80,22 +89,23 @@ class Reader {
     v.resize(count(sizeof(Eigen::Matrix4d)));
     for (auto& T : v) pod(T.matrix());
   }
-  bool atEnd() const { return pos_ == buf_.size(); }
+  bool atEnd() const { return left_ == 0; }
 
  private:
+  // A count read from the file, checked against what is left of it (a corrupt count must not
+  // allocate more than the file could hold).
   std::size_t count(std::size_t element_bytes) {
     const auto n = pod<uint64_t>();
-    if (element_bytes > 0 && n > (buf_.size() - pos_) / element_bytes)
-      throw std::runtime_error("truncated");
+    if (element_bytes > 0 && n > left_ / element_bytes) throw std::runtime_error("truncated");
     return n;
   }
   void take(void* dst, std::size_t bytes) {
-    if (bytes > buf_.size() - pos_) throw std::runtime_error("truncated");
-    if (bytes) std::memcpy(dst, buf_.data() + pos_, bytes);
-    pos_ += bytes;
+    if (bytes > left_) throw std::runtime_error("truncated");
+    if (bytes && std::fread(dst, 1, bytes, file_) != bytes) throw std::runtime_error("truncated");
+    left_ -= bytes;
   }
-  std::string buf_;
-  std::size_t pos_ = 0;
+  uint64_t left_ = 0;
+  std::FILE* file_ = nullptr;
 };
 
 void writeStamp(Writer& w, const StageStamp& s) {
@@ -110,17 +120,13 @@ void writeStamp(Writer& w, const StageStamp& s) {
   w.str(s.log);
 }
 
-void save(const fs::path& path, const Writer& w) {
-  io::writeFileAtomic(path, w.bytes().data(), w.bytes().size());
-}
-
 // Opens the file and reads its stamp; nullopt when absent, of another format or another key.
 // `payload` reads the rest; any truncation makes the whole file count as absent.
 template <class F>
 std::optional<StageStamp> load(const fs::path& path, uint64_t key, F&& payload) {
   if (!fs::exists(path)) return std::nullopt;
   try {
-    Reader r(io::readFileBytes(path));
+    Reader r(path);
     StageStamp s;
     std::string magic;
     r.str(magic);
@@ -160,14 +166,14 @@ uint64_t stableHash(const std::string& text) {
 }
 
 void saveLidarState(const fs::path& path, const StageStamp& stamp, const LidarBranchResult& r) {
-  Writer w;
+  Writer w(path);
   writeStamp(w, stamp);
   w.poses(r.poses);
   w.vecs(r.moving);
   w.pod(r.frames_with_imu);
   w.pod(r.odometry_s);
   w.pod(r.mos_s);
-  save(path, w);
+  w.commit();
 }
 
 std::optional<StageStamp> loadLidarState(const fs::path& path, uint64_t key, LidarBranchResult& r) {
@@ -181,7 +187,7 @@ std::optional<StageStamp> loadLidarState(const fs::path& path, uint64_t key, Lid
 }
 
 void saveMappingState(const fs::path& path, const StageStamp& stamp, const MappingStageResult& r) {
-  Writer w;
+  Writer w(path);
   writeStamp(w, stamp);
   w.poses(r.refined.T_world_scan);
   w.vec(r.refined.keyframes);
@@ -195,7 +201,7 @@ void saveMappingState(const fs::path& path, const StageStamp& stamp, const Mappi
   w.pod(r.cleaned);
   w.pod(r.mapping_s);
   w.pod(r.map_s);
-  save(path, w);
+  w.commit();
 }
 
 std::optional<StageStamp> loadMappingState(const fs::path& path, uint64_t key,
@@ -217,7 +223,7 @@ std::optional<StageStamp> loadMappingState(const fs::path& path, uint64_t key,
 }
 
 void saveImageState(const fs::path& path, const StageStamp& stamp, const ImageStageResult& r) {
-  Writer w;
+  Writer w(path);
   writeStamp(w, stamp);
   w.pod(r.ran);
   w.str(r.source);
@@ -229,7 +235,7 @@ void saveImageState(const fs::path& path, const StageStamp& stamp, const ImageSt
   w.pod(r.frames_without_maps);
   w.pod(r.has_scores);
   w.pod(r.lifting_s);
-  save(path, w);
+  w.commit();
 }
 
 std::optional<StageStamp> loadImageState(const fs::path& path, uint64_t key, ImageStageResult& r) {
@@ -248,7 +254,7 @@ std::optional<StageStamp> loadImageState(const fs::path& path, uint64_t key, Ima
 }
 
 void saveFusionState(const fs::path& path, const StageStamp& stamp, const FusionStageResult& r) {
-  Writer w;
+  Writer w(path);
   writeStamp(w, stamp);
   w.pod(r.has_semantics);
   w.vec(r.map_labels);
@@ -262,7 +268,7 @@ void saveFusionState(const fs::path& path, const StageStamp& stamp, const Fusion
   w.pod(r.parked_kept_pct);
   w.pod(r.refined_points);
   for (const double t : {r.accumulate_s, r.propagate_s, r.iwu_s, r.outputs_s}) w.pod(t);
-  save(path, w);
+  w.commit();
 }
 
 std::optional<StageStamp> loadFusionState(const fs::path& path, uint64_t key,
@@ -284,7 +290,7 @@ std::optional<StageStamp> loadFusionState(const fs::path& path, uint64_t key,
 }
 
 void saveBoxesState(const fs::path& path, const StageStamp& stamp, const BoxesStageResult& r) {
-  Writer w;
+  Writer w(path);
   writeStamp(w, stamp);
   w.pod(r.ran);
   w.pod<uint64_t>(r.tracks.size());
@@ -306,7 +312,7 @@ void saveBoxesState(const fs::path& path, const StageStamp& stamp, const BoxesSt
   w.pod(r.detections);
   w.pod(r.has_scores);
   for (const double t : {r.detect_s, r.track_s, r.smooth_s}) w.pod(t);
-  save(path, w);
+  w.commit();
 }
 
 std::optional<StageStamp> loadBoxesState(const fs::path& path, uint64_t key, BoxesStageResult& r) {
@@ -334,9 +340,9 @@ std::optional<StageStamp> loadBoxesState(const fs::path& path, uint64_t key, Box
 }
 
 void saveStampOnly(const fs::path& path, const StageStamp& stamp) {
-  Writer w;
+  Writer w(path);
   writeStamp(w, stamp);
-  save(path, w);
+  w.commit();
 }
 
 std::optional<StageStamp> loadStampOnly(const fs::path& path, uint64_t key) {

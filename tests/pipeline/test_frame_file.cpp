@@ -7,6 +7,7 @@
 
 #include "unilips/pipeline/frame_file.hpp"
 #include "unilips/pipeline/scan_store.hpp"
+#include "unilips/pipeline/scan_values.hpp"
 
 namespace unilips::pipeline {
 namespace {
@@ -83,6 +84,45 @@ TEST(ScanStore, ScansAppendedReadBackExactlyAndTheFileGoesWithRemove) {
   for (std::size_t i = scans.size(); i-- > 0;) EXPECT_EQ(*store.scan(i), scans[i]) << i;
   store.remove();
   EXPECT_FALSE(fs::exists(dir / "scans.tmp"));
+}
+
+// The same values in memory and on disk; the files go with their (moved-to) owner.
+TEST(ScanValues, InMemoryAndOnDiskHoldTheSameValues) {
+  const fs::path dir = freshDir("values");
+  std::vector<std::vector<uint16_t>> want(9);
+  for (std::size_t i = 0; i < want.size(); ++i)
+    for (std::size_t k = 0; k < 13 * i; ++k) want[i].push_back(static_cast<uint16_t>(i * 1000 + k));
+  ScanValues<uint16_t> memory, disk = ScanValues<uint16_t>::onDisk(dir, "labels");
+  ScanValues<uint16_t> other = ScanValues<uint16_t>::onDisk(dir, "labels");  // same stem
+  memory.resize(want.size());
+  disk.resize(want.size());
+  other.resize(1);
+  other.set(0, {7, 7});
+  tbb::parallel_for(std::size_t{0}, want.size() - 1, [&](std::size_t i) {  // the last one unset
+    memory.set(i, want[i]);
+    disk.set(i, want[i]);
+  });
+  EXPECT_EQ(disk.size(), want.size());
+  for (std::size_t i = 0; i + 1 < want.size(); ++i) {
+    EXPECT_EQ(memory.get(i), want[i]) << i;
+    EXPECT_EQ(disk.get(i), want[i]) << i;
+  }
+  EXPECT_TRUE(memory.get(want.size() - 1).empty());
+  EXPECT_TRUE(disk.get(want.size() - 1).empty());
+  EXPECT_TRUE(disk.get(100).empty());
+  EXPECT_EQ(other.get(0), (std::vector<uint16_t>{7, 7}));  // a file of its own
+  EXPECT_THROW(disk.set(want.size(), {}), std::out_of_range);
+  EXPECT_THROW(memory.set(want.size(), {}), std::out_of_range);
+  EXPECT_THROW(disk.set(0, want[0]), std::logic_error);  // once per scan on disk
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 2);
+  {
+    ScanValues<uint16_t> moved = std::move(disk);
+    EXPECT_EQ(moved.get(3), want[3]);
+  }
+  other = ScanValues<uint16_t>{};
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 0);
+  const ScanValues<uint16_t> from_vectors = want;  // the in-memory form of a vector of arrays
+  EXPECT_EQ(from_vectors.get(4), want[4]);
 }
 
 }  // namespace

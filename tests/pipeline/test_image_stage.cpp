@@ -56,7 +56,8 @@ Scored liftAndScore(const Drive& d, const pipeline::ImageStageConfig& config) {
   std::vector<std::vector<Eigen::Vector3f>> scans;
   for (std::size_t i = 0; i < seq->numFrames(); ++i)
     scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
-  const pipeline::ImageStageResult r = pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config);
+  const pipeline::ImageStageResult r =
+      pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config);
   EXPECT_TRUE(r.ran && r.has_scores);
   Scored s;
   s.miou_with = eval::computeIoU(r.with_mask).miou_pct;
@@ -111,13 +112,15 @@ TEST(ImageStage, NoLabelSourceSkipsTheStage) {
   const auto seq = io::openSequence(d.dir);
   pipeline::ImageStageConfig config;
   config.labels.source = "none";
-  const auto r = pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config);
+  const auto r =
+      pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config);
   EXPECT_FALSE(r.ran);
   config.labels.source = "folder";  // without a folder
   EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config),
                std::invalid_argument);
   config.labels.folder = d.dir / "no_such_folder";
-  EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config), io::InputError);
+  EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config),
+               io::InputError);
   config.labels.source = "magic";
   EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config),
                std::invalid_argument);

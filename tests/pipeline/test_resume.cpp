@@ -37,6 +37,14 @@ class Resume : public ::testing::Test {
   }
 };
 
+// Files a finished run must not leave behind: the temporary per-scan files of its stages.
+std::vector<std::string> temporaryFiles(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().extension() == ".tmp") out.push_back(e.path().string());
+  return out;
+}
+
 struct Interrupted : std::runtime_error {
   Interrupted() : std::runtime_error("interrupted") {}
 };
@@ -62,6 +70,8 @@ TEST_F(Resume, StoppedInTheMiddleOfAStageResumesToTheSameFiles) {
   EXPECT_EQ(resumed.stages_skipped, (std::vector<std::string>{"lidar", "mapping", "image"}));
   EXPECT_EQ(resumed.stages_run, (std::vector<std::string>{"fusion", "boxes", "densify"}));
   EXPECT_FALSE(fs::exists(partial));
+  EXPECT_EQ(temporaryFiles(out), std::vector<std::string>{});
+  EXPECT_EQ(temporaryFiles(tempPath("whole")), std::vector<std::string>{});
   unilips::test::expectSameOutputs(tempPath("whole"), out);
   unilips::test::expectSameOutputs(out, tempPath("whole"));
   fs::remove_all(out);

@@ -25,13 +25,14 @@ core::Box3 moveBox(const core::Box3& b, const Eigen::Isometry3d& T) {
 std::vector<boxes::MovingScan> movingScans(const core::ScanSource& scans,
                                            const std::vector<Eigen::Isometry3d>& poses,
                                            const std::vector<std::vector<uint16_t>>& labels,
-                                           const std::vector<std::vector<uint8_t>>& moving) {
+                                           const ScanValues<uint8_t>& moving) {
   std::vector<boxes::MovingScan> out(scans.size());
   for (std::size_t i = 0; i < scans.size(); ++i) {
     out[i].T_world_lidar = poses[i];
     const auto scan = scans.scan(i);
-    for (std::size_t k = 0; k < scan->size() && k < moving[i].size(); ++k) {
-      if (!moving[i][k]) continue;
+    const std::vector<uint8_t> scan_moving = moving.get(i);
+    for (std::size_t k = 0; k < scan->size() && k < scan_moving.size(); ++k) {
+      if (!scan_moving[k]) continue;
       out[i].points_sensor.push_back((*scan)[k]);
       out[i].labels.push_back(i < labels.size() && k < labels[i].size() ? labels[i][k]
                                                                         : core::label::kUnlabeled);
@@ -112,8 +113,8 @@ std::vector<core::Box3> toWorldFrame(const std::vector<core::Box3>& boxes_lidar,
 BoxesStageResult runBoxes(const io::Sequence& seq, const core::ScanSource& scans,
                           const std::vector<Eigen::Isometry3d>& poses,
                           const std::vector<std::vector<uint16_t>>& labels,
-                          const std::vector<std::vector<uint8_t>>& moving,
-                          const BoxesStageConfig& config, const Progress& progress) {
+                          const ScanValues<uint8_t>& moving, const BoxesStageConfig& config,
+                          const Progress& progress) {
   BoxesStageResult r;
   if (!config.enabled) return r;
   r.ran = true;

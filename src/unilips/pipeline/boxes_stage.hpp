@@ -20,6 +20,7 @@
 #include "unilips/outputs/boxes/track_smoothing.hpp"
 #include "unilips/outputs/boxes/tracker.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
+#include "unilips/pipeline/scan_values.hpp"
 
 namespace unilips::pipeline {
 
@@ -57,8 +58,8 @@ struct BoxesStageResult {
 BoxesStageResult runBoxes(const io::Sequence& seq, const core::ScanSource& scans,
                           const std::vector<Eigen::Isometry3d>& poses,
                           const std::vector<std::vector<uint16_t>>& labels,
-                          const std::vector<std::vector<uint8_t>>& moving,
-                          const BoxesStageConfig& config, const Progress& progress = {});
+                          const ScanValues<uint8_t>& moving, const BoxesStageConfig& config,
+                          const Progress& progress = {});
 
 // Boxes of the world frame moved into the LiDAR frame of pose T_world_lidar (centre, yaw and
 // velocity).

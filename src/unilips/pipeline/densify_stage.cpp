@@ -29,7 +29,7 @@ struct ObjectCloud {
 
 std::vector<ObjectCloud> objectClouds(const core::ScanSource& scans,
                                       const std::vector<Eigen::Isometry3d>& poses,
-                                      const std::vector<std::vector<uint8_t>>& moving,
+                                      const ScanValues<uint8_t>& moving,
                                       const std::vector<boxes::Track>& tracks, double margin_m) {
   // The measured states of every frame, so each scan's moving points are read once.
   std::vector<std::vector<std::pair<std::size_t, const boxes::TrackState*>>> at(scans.size());
@@ -43,8 +43,9 @@ std::vector<ObjectCloud> objectClouds(const core::ScanSource& scans,
     std::vector<Eigen::Vector3f> movers;
     {
       const auto scan = scans.scan(f);
-      for (std::size_t k = 0; k < scan->size() && k < moving[f].size(); ++k)
-        if (moving[f][k]) movers.push_back((*scan)[k]);
+      const std::vector<uint8_t> scan_moving = moving.get(f);
+      for (std::size_t k = 0; k < scan->size() && k < scan_moving.size(); ++k)
+        if (scan_moving[k]) movers.push_back((*scan)[k]);
     }
     tbb::parallel_for(std::size_t{0}, at[f].size(), [&](std::size_t j) {
       const auto [t, s] = at[f][j];  // one state per track and frame: disjoint outputs
@@ -127,13 +128,15 @@ struct FrameProducts {
 
 }  // namespace
 
-DensifyStageResult runDensify(
-    const io::Sequence& seq, const core::ScanSource& scans,
-    const std::vector<Eigen::Isometry3d>& poses, const std::vector<Eigen::Vector3f>& map_points,
-    const std::vector<uint16_t>& map_labels, const std::vector<uint8_t>& in_refined,
-    const std::vector<std::vector<uint16_t>>& labels,
-    const std::vector<std::vector<uint8_t>>& moving, const std::vector<boxes::Track>& tracks,
-    const DensifyStageConfig& config, const fs::path& out, const Progress& progress) {
+DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& scans,
+                              const std::vector<Eigen::Isometry3d>& poses,
+                              const std::vector<Eigen::Vector3f>& map_points,
+                              const std::vector<uint16_t>& map_labels,
+                              const std::vector<uint8_t>& in_refined,
+                              const ScanValues<uint16_t>& labels, const ScanValues<uint8_t>& moving,
+                              const std::vector<boxes::Track>& tracks,
+                              const DensifyStageConfig& config, const fs::path& out,
+                              const Progress& progress) {
   DensifyStageResult r;
   if (!config.enabled) return r;
   r.ran = true;
@@ -164,9 +167,8 @@ DensifyStageResult runDensify(
     const auto objects = config.tracked_objects
                              ? placedObjects(tracks, clouds, poses[i], static_cast<int>(i))
                              : std::vector<densify::PlacedObject>{};
-    densify::DenseFrame d = densify::densifyFrame(
-        tiles, poses[i], *scan, intensity, labels.size() > i ? labels[i] : std::vector<uint16_t>{},
-        objects, config.frame);
+    densify::DenseFrame d = densify::densifyFrame(tiles, poses[i], *scan, intensity, labels.get(i),
+                                                  objects, config.frame);
     const std::string name = seq.frameName(i);
     if (config.write_scans) {
       core::PointCloud cloud;

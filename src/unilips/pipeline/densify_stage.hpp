@@ -19,6 +19,7 @@
 #include "unilips/outputs/boxes/tracker.hpp"
 #include "unilips/outputs/densify/dense_frame.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
+#include "unilips/pipeline/scan_values.hpp"
 
 namespace unilips::pipeline {
 
@@ -56,8 +57,7 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
                               const std::vector<Eigen::Vector3f>& map_points,
                               const std::vector<uint16_t>& map_labels,
                               const std::vector<uint8_t>& in_refined,
-                              const std::vector<std::vector<uint16_t>>& labels,
-                              const std::vector<std::vector<uint8_t>>& moving,
+                              const ScanValues<uint16_t>& labels, const ScanValues<uint8_t>& moving,
                               const std::vector<boxes::Track>& tracks,
                               const DensifyStageConfig& config, const std::filesystem::path& out,
                               const Progress& progress = {});

@@ -68,6 +68,11 @@ void FrameFile::read(std::size_t i, void* data) const {
   }
 }
 
+bool FrameFile::has(std::size_t i) const {
+  std::lock_guard lock(mutex_);
+  return i < slots_.size() && slots_[i].written;
+}
+
 std::size_t FrameFile::written(std::size_t i) const {
   return slot(i).bytes;
 }

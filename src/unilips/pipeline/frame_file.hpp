@@ -25,6 +25,8 @@ class FrameFile {
   // Frame i's bytes into `data` (exactly written(i) bytes). Safe from several threads at once.
   // Throws std::out_of_range for a frame not written, std::runtime_error on I/O errors.
   void read(std::size_t i, void* data) const;
+  // Whether frame i was written.
+  bool has(std::size_t i) const;
   // Bytes stored for frame i; throws std::out_of_range for a frame not written.
   std::size_t written(std::size_t i) const;
   // Frames 0 .. frames() - 1 have a slot (the highest written index + 1).

@@ -71,7 +71,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
                             const std::vector<Eigen::Isometry3d>& poses,
                             const mapping::StaticMap& map, const ImageStageResult& image,
                             const FusionStageConfig& config, const MappingStageConfig& scoring,
-                            const Progress& progress, const std::filesystem::path& matches_file) {
+                            const Progress& progress, const std::filesystem::path& work_dir) {
   FusionStageResult r;
   const std::size_t n = scans.size();
   r.has_semantics = image.ran;
@@ -97,7 +97,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
                 static_cast<float>(config.accumulation.max_correspondence_m),
                 static_cast<float>(config.semantics.correspondence_m),
                 static_cast<float>(config.moving.no_correspondence_m)});
-  MatchStore matches(n, matches_file);
+  MatchStore matches(n, work_dir.empty() ? work_dir : work_dir / "matches.tmp");
   tbb::task_arena arena(config.iwu.num_threads > 0 ? config.iwu.num_threads
                                                    : tbb::task_arena::automatic);
   arena.execute([&] {
@@ -111,7 +111,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   });
   const double match_s = secondsSince(t0);
 
-  {  // the per-map-point counts and the IWU state are freed before the outputs
+  double iwu_s = match_s;
+  {  // the per-map-point counts and the IWU state are freed before Algorithm 1 and the outputs
     // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
     t0 = Clock::now();
     fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
@@ -121,13 +122,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     r.map_labels = accumulator.labels();
     r.accumulate_s = secondsSince(t0);
 
-    // Algorithm 1 over the map.
-    t0 = Clock::now();
-    if (r.has_semantics && config.accumulate && config.propagate)
-      r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
-    r.propagate_s = secondsSince(t0);
-
-    // f_IWU over all scans -> M_refined.
+    // f_IWU over all scans -> M_refined (it reads the counts, not the labels: it runs before
+    // Algorithm 1, so the counts are gone when the propagation builds its own index).
     t0 = Clock::now();
     fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
     for (std::size_t i = 0; i < n; ++i) {
@@ -137,7 +133,17 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
     r.static_probability = iwu.probability();
     r.in_refined = iwu.isStatic();
+    iwu_s += secondsSince(t0);
   }
+
+  // Algorithm 1 over the map.
+  t0 = Clock::now();
+  if (r.has_semantics && config.accumulate && config.propagate)
+    r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
+  r.propagate_s = secondsSince(t0);
+
+  // Ours: short-lived movable points leave M_refined (reads the propagated labels).
+  t0 = Clock::now();
   if (map.observations.size() == map.points.size()) {
     fusion::dropShortLivedMovable(r.map_labels, map.observations,
                                   config.drop_movable_max_observations, r.in_refined);
@@ -147,16 +153,25 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   }
   r.refined_points =
       static_cast<std::size_t>(std::count(r.in_refined.begin(), r.in_refined.end(), 1));
-  r.iwu_s = match_s + secondsSince(t0);
+  r.iwu_s = iwu_s + secondsSince(t0);
 
   // Outputs per scan (§3.4), scored against the truth when the log has labels. M_refined is
   // read through M's index and the matches, its points flagged (its labels are theirs in M).
   t0 = Clock::now();
   const bool from_map = r.has_semantics && config.accumulate;
   const std::vector<uint16_t> no_labels;
+  if (!work_dir.empty()) {
+    r.labels = ScanValues<uint16_t>::onDisk(work_dir, "fusion_labels");
+    r.moving = ScanValues<uint8_t>::onDisk(work_dir, "fusion_moving");
+  }
   r.labels.resize(n);
   r.moving.resize(n);
-  std::vector<std::vector<uint16_t>> propagated(kBatch);  // of the batch, until it is scored
+  // The batch's outputs, until they are scored and stored.
+  struct FrameOut {
+    std::vector<uint16_t> propagated, labels;
+    std::vector<uint8_t> moving;
+  };
+  std::vector<FrameOut> batch(kBatch);
   // Frames are independent: in parallel (the map index is read-only).
   const auto frameOutputs = [&](std::size_t i) {
     const auto scan = scans.scan(i);
@@ -165,34 +180,35 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
         from_map ? image.lifted[i] : no_labels, config.semantics,
         config.moving.no_correspondence_m);
     matches.release(i);
-    std::vector<uint16_t>& scan_propagated = propagated[i % kBatch];
+    FrameOut& o = batch[i % kBatch];
     if (from_map) {  // per-scan semantics: off the propagated map M and off M_refined
-      scan_propagated = std::move(read.propagated);
-      r.labels[i] = std::move(read.refined);
+      o.propagated = std::move(read.propagated);
+      o.labels = std::move(read.refined);
     } else if (r.has_semantics) {
-      scan_propagated = r.labels[i] = image.lifted[i];  // ablation: the scan's own labels
+      o.propagated = o.labels = image.lifted[i];  // ablation: the scan's own labels
     } else {
-      scan_propagated.assign(scan->size(), 0);
-      r.labels[i].assign(scan->size(), 0);
+      o.propagated.assign(scan->size(), 0);
+      o.labels.assign(scan->size(), 0);
     }
-    r.moving[i] = outputs::movingFromCandidates(*scan, read.candidate, config.moving);
-    outputs::labelMovingPoints(*scan, r.moving[i], r.labels[i], config.moving);
+    o.moving = outputs::movingFromCandidates(*scan, read.candidate, config.moving);
+    outputs::labelMovingPoints(*scan, o.moving, o.labels, config.moving);
   };
-  // Scored in frame order after each batch (the propagated labels are not kept).
+  // Scored in frame order after each batch, then stored (the propagated labels are not kept).
   const auto scoreBatch = [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      std::vector<uint16_t> scan_propagated;
-      scan_propagated.swap(propagated[i % kBatch]);
-      const std::size_t points = r.moving[i].size();  // one flag per scan point
-      if (points == 0) continue;  // a skipped frame: its labels cannot be checked
-      const auto gt = seq.labels(i);
-      if (!gt || gt->size() != points) continue;
-      r.has_scores = true;
-      if (r.has_semantics) {
-        score(scan_propagated, *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);
-        score(r.labels[i], *gt, image.in_view[i], r.final_all, r.final_in_view);
+      FrameOut o = std::move(batch[i % kBatch]);
+      const std::size_t points = o.moving.size();                 // one flag per scan point
+      const auto gt = points > 0 ? seq.labels(i) : std::nullopt;  // skipped frame: unchecked
+      if (gt && gt->size() == points) {
+        r.has_scores = true;
+        if (r.has_semantics) {
+          score(o.propagated, *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);
+          score(o.labels, *gt, image.in_view[i], r.final_all, r.final_in_view);
+        }
+        r.mos.addFlags(o.moving, *gt);
       }
-      r.mos.addFlags(r.moving[i], *gt);
+      r.labels.set(i, std::move(o.labels));
+      r.moving.set(i, std::move(o.moving));
     }
   };
   inBatches("outputs", frameOutputs, scoreBatch);

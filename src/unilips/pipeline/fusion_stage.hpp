@@ -26,6 +26,7 @@
 #include "unilips/outputs/scan_semantics.hpp"
 #include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/mapping_stage.hpp"
+#include "unilips/pipeline/scan_values.hpp"
 
 namespace unilips::pipeline {
 
@@ -44,12 +45,12 @@ struct FusionStageConfig {
 };
 
 struct FusionStageResult {
-  bool has_semantics = false;                 // the image stage gave lifted labels
-  std::vector<uint16_t> map_labels;           // propagated label per point of M
-  std::vector<float> static_probability;      // P per point of M after the IWU
-  std::vector<uint8_t> in_refined;            // P >= tau_s: the point is in M_refined
-  std::vector<std::vector<uint16_t>> labels;  // final semantics per scan point (moving-* ids)
-  std::vector<std::vector<uint8_t>> moving;   // final moving flag per scan point
+  bool has_semantics = false;             // the image stage gave lifted labels
+  std::vector<uint16_t> map_labels;       // propagated label per point of M
+  std::vector<float> static_probability;  // P per point of M after the IWU
+  std::vector<uint8_t> in_refined;        // P >= tau_s: the point is in M_refined
+  ScanValues<uint16_t> labels;            // final semantics per scan point (moving-* ids)
+  ScanValues<uint8_t> moving;             // final moving flag per scan point
   bool has_scores = false;
   eval::ConfusionMatrix propagated_in_view, propagated_all, final_in_view, final_all;
   eval::MosConfusion mos;
@@ -61,14 +62,15 @@ struct FusionStageResult {
 };
 
 // scans / poses: the deskewed scans and refined poses T'; map: M; image: the lifted labels
-// (image.ran = false: no semantics, moving objects and M_refined only). matches_file: where
-// each scan point's nearest map point is kept between the search and its readers (8 bytes per
-// scan point of the log; removed at the end); empty = in memory.
+// (image.ran = false: no semantics, moving objects and M_refined only). work_dir: where each scan
+// point's nearest map point is kept between the search and its readers (8 bytes per scan point
+// of the log; removed at the end) and the result's per-scan labels and flags are kept (removed
+// with the result); empty = in memory.
 FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& scans,
                             const std::vector<Eigen::Isometry3d>& poses,
                             const mapping::StaticMap& map, const ImageStageResult& image,
                             const FusionStageConfig& config, const MappingStageConfig& scoring,
                             const Progress& progress = {},
-                            const std::filesystem::path& matches_file = {});
+                            const std::filesystem::path& work_dir = {});
 
 }  // namespace unilips::pipeline

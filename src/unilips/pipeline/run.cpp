@@ -223,11 +223,12 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   }
 
   FusionStageResult fused;
-  if (!skipped(kFusion, loadFusionState(statePath(tmp, kFusion), keys[kFusion], fused))) {
+  if (!skipped(kFusion,
+               loadFusionState(statePath(tmp, kFusion), keys[kFusion], fused, tmp / "state"))) {
     begin(kFusion, {"labels", "mos", "map/refined.ply"});
     needScans();
     fused = runFusion(*seq, scans, T_world_scan, mapped.map, lifted, config.fusion, config.mapping,
-                      progress, tmp / "state" / "matches.tmp");
+                      progress, tmp / "state");
     writeFusionOutputs(tmp, *seq, mapped.map, fused);
     addFusionMetrics(fused, stamp.metrics);
     finish(kFusion, fusionLogLines(fused));
@@ -274,6 +275,7 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   io::writeTextAtomic(tmp / "run.yaml", runYaml(input, config));
   if (fs::exists(out)) fs::remove_all(out);
   scans.remove();
+  fused = FusionStageResult{};  // its temporary per-scan files
   fs::rename(tmp, out);
   guard.done = true;
   return summary;

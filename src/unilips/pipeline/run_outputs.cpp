@@ -44,10 +44,11 @@ void writeFusionOutputs(const fs::path& dir, const io::Sequence& seq, const mapp
                         const FusionStageResult& f) {
   for (std::size_t i = 0; i < seq.numFrames(); ++i) {
     const std::string name = seq.frameName(i) + ".label";
-    if (f.has_semantics)
-      io::writeLabels(dir / "labels" / name,
-                      std::vector<uint32_t>(f.labels[i].begin(), f.labels[i].end()));
-    io::writeLabels(dir / "mos" / name, mosWords(f.moving[i]));
+    if (f.has_semantics) {
+      const std::vector<uint16_t> labels = f.labels.get(i);
+      io::writeLabels(dir / "labels" / name, std::vector<uint32_t>(labels.begin(), labels.end()));
+    }
+    io::writeLabels(dir / "mos" / name, mosWords(f.moving.get(i)));
   }
   std::vector<Eigen::Vector3f> xyz;
   io::PlyField label{"label", {}, {}}, probability{"static_probability", {}, {}};

@@ -37,6 +37,11 @@ class Writer {
     pod<uint64_t>(v.size());
     for (const auto& x : v) vec(x);
   }
+  template <class T>
+  void values(const ScanValues<T>& v) {  // as vecs(), read back one scan at a time
+    pod<uint64_t>(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) vec(v.get(i));
+  }
   void str(const std::string& s) {
     pod<uint64_t>(s.size());
     out_.write(s.data(), s.size());
@@ -80,6 +85,15 @@ class Reader {
   void vecs(std::vector<std::vector<T>>& v) {
     v.resize(count(sizeof(uint64_t)));
     for (auto& x : v) vec(x);
+  }
+  template <class T>
+  void values(ScanValues<T>& v) {  // into v as it is (in memory or on disk), one scan at a time
+    v.resize(count(sizeof(uint64_t)));
+    std::vector<T> x;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      vec(x);
+      v.set(i, std::move(x));
+    }
   }
   void str(std::string& s) {
     s.resize(count(1));
@@ -260,8 +274,8 @@ void saveFusionState(const fs::path& path, const StageStamp& stamp, const Fusion
   w.vec(r.map_labels);
   w.vec(r.static_probability);
   w.vec(r.in_refined);
-  w.vecs(r.labels);
-  w.vecs(r.moving);
+  w.values(r.labels);
+  w.values(r.moving);
   w.pod(r.has_scores);
   w.pod(r.has_map_scores);
   w.pod(r.map_scores);
@@ -271,15 +285,19 @@ void saveFusionState(const fs::path& path, const StageStamp& stamp, const Fusion
   w.commit();
 }
 
-std::optional<StageStamp> loadFusionState(const fs::path& path, uint64_t key,
-                                          FusionStageResult& r) {
+std::optional<StageStamp> loadFusionState(const fs::path& path, uint64_t key, FusionStageResult& r,
+                                          const fs::path& work_dir) {
+  if (!work_dir.empty()) {
+    r.labels = ScanValues<uint16_t>::onDisk(work_dir, "fusion_labels");
+    r.moving = ScanValues<uint8_t>::onDisk(work_dir, "fusion_moving");
+  }
   return load(path, key, [&](Reader& in) {
     in.pod(r.has_semantics);
     in.vec(r.map_labels);
     in.vec(r.static_probability);
     in.vec(r.in_refined);
-    in.vecs(r.labels);
-    in.vecs(r.moving);
+    in.values(r.labels);
+    in.values(r.moving);
     in.pod(r.has_scores);
     in.pod(r.has_map_scores);
     in.pod(r.map_scores);

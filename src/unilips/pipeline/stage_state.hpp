@@ -50,8 +50,10 @@ std::optional<StageStamp> loadImageState(const std::filesystem::path& path, uint
 
 void saveFusionState(const std::filesystem::path& path, const StageStamp& stamp,
                      const FusionStageResult& r);
+// work_dir: where the per-scan labels and flags are kept (as runFusion's); empty = in memory.
 std::optional<StageStamp> loadFusionState(const std::filesystem::path& path, uint64_t key,
-                                          FusionStageResult& r);
+                                          FusionStageResult& r,
+                                          const std::filesystem::path& work_dir = {});
 
 void saveBoxesState(const std::filesystem::path& path, const StageStamp& stamp,
                     const BoxesStageResult& r);

@@ -118,8 +118,8 @@ TEST(MapIndex, EmptyInvalidAndGridAccess) {
     index.neighbourCells(c, ranges);
     EXPECT_NE(std::find(ranges.begin(), ranges.end(), slots), ranges.end());
     for (uint32_t s = slots.first; s < slots.second; ++s)
-      EXPECT_EQ(index.sortedPoints()[s],
-                pts[static_cast<std::size_t>(index.sortedToOriginal()[s])]);
+      EXPECT_EQ(Eigen::Vector3f(index.sortedPoint(s)),
+                pts[static_cast<std::size_t>(index.sortedToOriginal(s))]);
   }
   EXPECT_EQ(total, pts.size());
 }

@@ -48,16 +48,13 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
     throw std::invalid_argument("MapIndex: point " + std::to_string(bad.load()) +
                                 " is not finite or lies outside the grid range");
   tbb::parallel_sort(keyed.begin(), keyed.end());
-  sorted_.resize(points.size());
-  original_.resize(points.size());
   packed_.resize(points.size());
   // The gather is independent per slot (and touches fresh memory: in parallel); the cell
   // boundaries follow in one sequential pass over the keys.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const auto& r) {
     for (std::size_t s = r.begin(); s != r.end(); ++s) {
-      original_[s] = keyed[s].second;
-      sorted_[s] = points[static_cast<std::size_t>(keyed[s].second)];
-      packed_[s] = {sorted_[s].x(), sorted_[s].y(), sorted_[s].z(), keyed[s].second};
+      const Eigen::Vector3f& p = points[static_cast<std::size_t>(keyed[s].second)];
+      packed_[s] = {p.x(), p.y(), p.z(), keyed[s].second};
     }
   });
   for (std::size_t s = 0; s < keyed.size(); ++s)
@@ -66,6 +63,7 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
       cell_begin_.push_back(static_cast<uint32_t>(s));
     }
   cell_begin_.push_back(static_cast<uint32_t>(points.size()));
+  std::vector<std::pair<uint64_t, int>>().swap(keyed);  // not needed for the tables
   for (const uint64_t key : cell_key_)
     for (int a = 0; a < 3; ++a) {
       lo_[a] = std::min(lo_[a], unpack(key, a));
@@ -142,7 +140,7 @@ void MapIndex::scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& 
 }
 
 int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out) const {
-  if (original_.empty() || !(max_dist_m >= 0.f) || !p.allFinite()) return -1;
+  if (packed_.empty() || !(max_dist_m >= 0.f) || !p.allFinite()) return -1;
   float best_d2 = max_dist_m * max_dist_m;  // +inf for an unbounded search
   int best = -1;
   const float eps = 1e-4f * cell_m_;  // keeps the cell pruning conservative under rounding

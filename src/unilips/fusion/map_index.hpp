@@ -19,7 +19,7 @@ class MapIndex {
   // point is not finite, or a point lies farther than 2^20 - 2 cells from the origin.
   explicit MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m = 0.3f);
 
-  std::size_t size() const { return original_.size(); }
+  std::size_t size() const { return packed_.size(); }
   float cellSize() const { return cell_m_; }
 
   // Index of the nearest point within max_dist_m (distance <= max_dist_m), -1 if none;
@@ -41,7 +41,7 @@ class MapIndex {
                         const std::vector<uint8_t>& flags) const;
 
   // Grid access for batch queries (Algorithm 1 walks cell by cell). Slots index the points in
-  // cell order: sortedPoints()[s] is input point sortedToOriginal()[s].
+  // cell order: sortedPoint(s) is input point sortedToOriginal(s).
   std::size_t numCells() const { return cell_key_.size(); }
   std::pair<uint32_t, uint32_t> cellSlots(std::size_t cell) const {
     return {cell_begin_[cell], cell_begin_[cell + 1]};
@@ -53,8 +53,10 @@ class MapIndex {
   // around consecutive cells can be found by merge-walking this array.
   const std::vector<uint64_t>& cellKeys() const { return cell_key_; }
   static int64_t keyOffset(int dx, int dy, int dz);
-  const std::vector<Eigen::Vector3f>& sortedPoints() const { return sorted_; }
-  const std::vector<int>& sortedToOriginal() const { return original_; }
+  Eigen::Map<const Eigen::Vector3f> sortedPoint(std::size_t s) const {
+    return Eigen::Map<const Eigen::Vector3f>(&packed_[s].x);
+  }
+  int sortedToOriginal(std::size_t s) const { return packed_[s].index; }
 
  private:
   struct Range {
@@ -71,8 +73,6 @@ class MapIndex {
   void scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const;
 
   float cell_m_, inv_cell_;
-  std::vector<Eigen::Vector3f> sorted_;  // points in cell order
-  std::vector<int> original_;            // slot -> input index
   // The queries read one 16-byte record per slot: the point and its input index.
   struct Packed {
     float x, y, z;

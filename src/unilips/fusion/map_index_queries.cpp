@@ -17,7 +17,7 @@ using grid::unpack;
 
 void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const {
   out.clear();
-  if (original_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return;
+  if (packed_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return;
   const float eps = 1e-4f * cell_m_, r2 = r_m * r_m;
   BlockMemo memo;
   int64_t lo[3], hi[3];
@@ -38,7 +38,7 @@ void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out
 MapIndex::NearestTwo MapIndex::nearestTwo(const Eigen::Vector3f& p, float r_m,
                                           const std::vector<uint8_t>& flags) const {
   NearestTwo out;
-  if (original_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return out;
+  if (packed_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return out;
   if (flags.size() != packed_.size())
     throw std::invalid_argument("MapIndex::nearestTwo: one flag per point expected");
   const float eps = 1e-4f * cell_m_, r2 = r_m * r_m;

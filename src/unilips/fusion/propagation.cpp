@@ -69,16 +69,15 @@ void propagateCell(const MapIndex& index, std::size_t cell, const std::vector<ui
                    float r2, float inv_two_sigma2, std::vector<uint16_t>& out,
                    const std::vector<std::pair<uint32_t, uint32_t>>& ranges,
                    std::vector<Score>& scores) {
-  const auto& pts = index.sortedPoints();
   const auto [begin, end] = index.cellSlots(cell);
   for (uint32_t s = begin; s < end; ++s) {
-    const Eigen::Vector3f& p = pts[s];
+    const Eigen::Vector3f p = index.sortedPoint(s);
     scores.clear();
     for (const auto& [b, e] : ranges)
       for (uint32_t t = b; t < e; ++t) {
         const uint16_t l = slot_label[t];
         if (isNoLabel(l)) continue;
-        const float d2 = (pts[t] - p).squaredNorm();
+        const float d2 = (index.sortedPoint(t) - p).squaredNorm();
         if (d2 > r2) continue;
         const float w = std::exp(-d2 * inv_two_sigma2);  // w_ij
         std::size_t k = 0;
@@ -88,7 +87,7 @@ void propagateCell(const MapIndex& index, std::size_t cell, const std::vector<ui
         else
           scores[k].s += w;  // S_l
       }
-    const auto i = static_cast<std::size_t>(index.sortedToOriginal()[s]);
+    const auto i = static_cast<std::size_t>(index.sortedToOriginal(s));
     out[i] = argmaxOf(scores, slot_label[s]);
   }
 }
@@ -114,7 +113,7 @@ std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points,
     const MapIndex index(points, r * (1.f + 1e-4f));
     std::vector<uint16_t> slot_label(points.size());
     for (std::size_t s = 0; s < points.size(); ++s)
-      slot_label[s] = labels[static_cast<std::size_t>(index.sortedToOriginal()[s])];
+      slot_label[s] = labels[static_cast<std::size_t>(index.sortedToOriginal(s))];
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, index.numCells(), 256),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         std::vector<std::pair<uint32_t, uint32_t>> ranges;

@@ -171,6 +171,15 @@ void DensityAccumulator::addDepthImages(const cv::Mat& dense_m, const cv::Mat& r
   countDepths(raw_m, edges_, raw_);
 }
 
+void DensityAccumulator::merge(const DensityAccumulator& other) {
+  if (other.edges_ != edges_)
+    throw std::invalid_argument("DensityAccumulator::merge: different range bins");
+  for (std::size_t b = 0; b < dense_.size(); ++b) {
+    dense_[b] += other.dense_[b];
+    raw_[b] += other.raw_[b];
+  }
+}
+
 std::vector<double> DensityAccumulator::ratio() const {
   return ratios(dense_, raw_);
 }

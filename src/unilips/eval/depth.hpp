@@ -86,6 +86,9 @@ class DensityAccumulator {
   void addPoints(const std::vector<Eigen::Vector3f>& dense_sensor,
                  const std::vector<Eigen::Vector3f>& raw_sensor);
   void addDepthImages(const cv::Mat& dense_m, const cv::Mat& raw_m);
+  // Adds the counts of another accumulator (e.g. one per frame, counted in parallel). Throws
+  // std::invalid_argument when its bins differ.
+  void merge(const DensityAccumulator& other);
   std::vector<double> ratio() const;  // NaN where no raw count
   const std::vector<std::size_t>& denseCounts() const { return dense_; }
   const std::vector<std::size_t>& rawCounts() const { return raw_; }

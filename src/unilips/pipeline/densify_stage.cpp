@@ -119,10 +119,11 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
   return out;
 }
 
-// The dense frame and per camera the dense and raw depth maps (and the truth, when present).
+// The dense frame's point counts by range and per camera the dense and raw depth maps (and the
+// truth, when present).
 struct FrameProducts {
-  std::vector<Eigen::Vector3f> dense;
-  std::shared_ptr<const core::ScanPoints> raw;
+  std::size_t dense_points = 0, raw_points = 0;
+  eval::DensityAccumulator density;
   std::vector<cv::Mat> dense_depth, raw_depth, gt_depth;
 };
 
@@ -187,8 +188,10 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
       p.dense_depth.push_back(depth);
       p.raw_depth.push_back(densify::projectDepth(*scan, cameras[c]));
     }
-    p.dense = std::move(d.points);
-    p.raw = scan;
+    p.dense_points = d.points.size();
+    p.raw_points = scan->size();
+    p.density = eval::DensityAccumulator(config.bin_edges_m);
+    p.density.addPoints(d.points, *scan);
   };
   // Frames in parallel batches; the scores are added in frame order (deterministic).
   constexpr std::size_t kBatch = 8;
@@ -199,9 +202,9 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     tbb::parallel_for(b, e, [&](std::size_t i) { frame(i, products[i - b]); });
     for (std::size_t i = b; i < e; ++i) {
       FrameProducts& p = products[i - b];
-      r.dense_points += p.dense.size();
-      r.raw_points += p.raw->size();
-      density.addPoints(p.dense, *p.raw);
+      r.dense_points += p.dense_points;
+      r.raw_points += p.raw_points;
+      density.merge(p.density);
       for (std::size_t k = 0; k < p.gt_depth.size(); ++k) {
         dense_eval.add(p.gt_depth[k], p.dense_depth[k]);
         raw_eval.add(p.gt_depth[k], p.raw_depth[k]);

@@ -91,11 +91,11 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
   CulledCrop out;
   const detail::BinGrid grid(culling);
   RangeGrid r_min(grid, culling);
-  // Per point taken (occluders first): its bin, range and, for map points, sorted index.
+  // Per point taken (occluders first): its bin, range and, for map points, sorted index (the
+  // sensor-frame point is computed again for the few that stay: 12 bytes less per point).
   thread_local std::vector<uint32_t> bin, taken_index;
   thread_local std::vector<float> range;
-  thread_local std::vector<Eigen::Vector3f> taken;
-  bin.clear(), range.clear(), taken.clear(), taken_index.clear();
+  bin.clear(), range.clear(), taken_index.clear();
   for (const Eigen::Vector3f& q : occluders_sensor) r_min.add(q, bin, range);
   const double base = cullingTolerance(culling, 0.0);
 
@@ -123,19 +123,21 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
   // Nearest first: a block hidden in every bin it can reach (with a margin for rounding) is
   // culled whole by the rule -- its points lie farther than r_min + T(r) everywhere, and the
   // final r_min is at most the one seen here -- and cannot lower an r_min: it is skipped.
-  std::vector<std::pair<uint32_t, uint32_t>> kept;  // (block, first of its points in `taken`)
+  // The sensor-frame point of sorted map point k, as every reader of the crop computes it.
+  const auto toSensor = [&](uint32_t k) {
+    return (R_lidar_world * (points_[k].cast<double>() - t)).cast<float>().eval();
+  };
+  std::vector<std::pair<uint32_t, uint32_t>> kept;  // (block, first of its points taken)
   for (const Candidate& c : order) {
     const Block& block = blocks_[c.block];
     const double nearest = std::max(0.0, c.nearest_m);
     const double limit = (1.0 - alpha) * nearest - base - 1e-3 * (1.0 + nearest);
     if (limit > 0 && r_min.allBelow(c.centre_sensor, block.radius_m, limit)) continue;
-    kept.emplace_back(c.block, static_cast<uint32_t>(taken.size()));
+    kept.emplace_back(c.block, static_cast<uint32_t>(taken_index.size()));
     for (uint32_t k = block.begin; k < blockEnd(c.block); ++k) {
       const Eigen::Vector3d d = points_[k].cast<double>() - t;
       if (!(d.squaredNorm() <= r2)) continue;
-      const Eigen::Vector3f q = (R_lidar_world * d).cast<float>();
-      r_min.add(q, bin, range);
-      taken.push_back(q);
+      r_min.add(toSensor(k), bin, range);
       taken_index.push_back(k);
     }
   }
@@ -151,11 +153,11 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
   // The visible map points in the order of gather(): by block (stored in tile order).
   std::sort(kept.begin(), kept.end());
   for (const auto& [block, first] : kept) {
-    for (uint32_t o = first; o < taken.size() && taken_index[o] >= blocks_[block].begin &&
+    for (uint32_t o = first; o < taken_index.size() && taken_index[o] >= blocks_[block].begin &&
                              taken_index[o] < blockEnd(block);
          ++o) {
       if (!visible(n_occluders + o)) continue;
-      out.map.points_sensor.push_back(taken[o]);
+      out.map.points_sensor.push_back(toSensor(taken_index[o]));
       out.map.labels.push_back(labels_[taken_index[o]]);
       out.map.indices.push_back(original_[taken_index[o]]);
     }

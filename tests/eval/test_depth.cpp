@@ -154,4 +154,16 @@ TEST(DepthMetrics, DensityAccumulatorPoolsCountsOverFrames) {
   EXPECT_EQ(acc.rawCounts().at(0), 5u);
 }
 
+TEST(DepthMetrics, DensityAccumulatorsOfFramesMergeIntoTheirPool) {
+  DensityAccumulator first({0, 80}), second({0, 80}), pooled({0, 80});
+  first.addPoints({at(1), at(2), at(3), at(4)}, {at(1)});
+  second.addPoints({at(1), at(2), at(3), at(4)}, {at(1), at(2), at(3)});
+  pooled.merge(first);
+  pooled.merge(second);
+  EXPECT_DOUBLE_EQ(pooled.ratio().at(0), 2.0);  // as counted in one accumulator above
+  EXPECT_EQ(pooled.denseCounts().at(0), 8u);
+  EXPECT_EQ(pooled.rawCounts().at(0), 4u);
+  EXPECT_THROW(pooled.merge(DensityAccumulator({0, 50})), std::invalid_argument);
+}
+
 }  // namespace

@@ -48,7 +48,8 @@ def forward(self, x: Tensor) -> Tensor:
   std::vector<std::vector<Eigen::Vector3f>> scans;
   for (std::size_t i = 0; i < seq->numFrames(); ++i)
     scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
-  const auto r = pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config, {}, dir / "seg2d");
+  const auto r =
+      pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config, {}, dir / "seg2d");
   ASSERT_TRUE(r.ran);
   EXPECT_EQ(r.source, "f_seg ensemble");
 
@@ -61,13 +62,13 @@ def forward(self, x: Tensor) -> Tensor:
     EXPECT_EQ(map.at<uint16_t>(cam.height - 5, 10), 40);   // in the mask: its majority wins
     std::size_t labelled = 0;
     const Eigen::Isometry3d T = pipeline::exposureFromScan(*seq, 0, i, poses);
+    const std::vector<uint16_t> lifted = r.lifted.get(i);
     for (std::size_t k = 0; k < scans[i].size(); ++k) {
-      if (!r.lifted[i][k]) continue;
+      if (!lifted[k]) continue;
       ++labelled;
       const auto px = cam.project(T * scans[i][k].cast<double>(), 0.5);
       ASSERT_TRUE(px.has_value());
-      ASSERT_EQ(r.lifted[i][k], px->v < cam.height / 2 ? 50 : 40)
-          << "frame " << i << " point " << k;
+      ASSERT_EQ(lifted[k], px->v < cam.height / 2 ? 50 : 40) << "frame " << i << " point " << k;
     }
     EXPECT_GT(labelled, 10000u);
   }

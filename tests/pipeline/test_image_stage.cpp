@@ -153,12 +153,13 @@ TEST(ImageStage, FolderSourceMapsForeignLabelSpaces) {
   std::size_t labelled = 0;
   for (std::size_t i = 0; i < seq->numFrames(); ++i) {
     const Eigen::Isometry3d T = pipeline::exposureFromScan(*seq, 0, i, poses);
+    const std::vector<uint16_t> lifted = r.lifted.get(i);
     for (std::size_t k = 0; k < scans[i].size(); ++k) {
-      if (!r.lifted[i][k]) continue;
+      if (!lifted[k]) continue;
       ASSERT_LT(i, 2u);
       const auto px = cam.project(T * scans[i][k].cast<double>(), 0.5);
       ASSERT_TRUE(px.has_value());
-      ASSERT_EQ(r.lifted[i][k], px->v < cam.height / 2 ? 70 : 10);
+      ASSERT_EQ(lifted[k], px->v < cam.height / 2 ? 70 : 10);
       ++labelled;
     }
   }

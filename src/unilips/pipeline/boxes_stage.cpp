@@ -24,18 +24,18 @@ core::Box3 moveBox(const core::Box3& b, const Eigen::Isometry3d& T) {
 // The moving points of every scan with their labels, for the per-frame detector.
 std::vector<boxes::MovingScan> movingScans(const core::ScanSource& scans,
                                            const std::vector<Eigen::Isometry3d>& poses,
-                                           const std::vector<std::vector<uint16_t>>& labels,
+                                           const ScanValues<uint16_t>& labels,
                                            const ScanValues<uint8_t>& moving) {
   std::vector<boxes::MovingScan> out(scans.size());
   for (std::size_t i = 0; i < scans.size(); ++i) {
     out[i].T_world_lidar = poses[i];
     const auto scan = scans.scan(i);
     const std::vector<uint8_t> scan_moving = moving.get(i);
+    const std::vector<uint16_t> scan_labels = labels.get(i);
     for (std::size_t k = 0; k < scan->size() && k < scan_moving.size(); ++k) {
       if (!scan_moving[k]) continue;
       out[i].points_sensor.push_back((*scan)[k]);
-      out[i].labels.push_back(i < labels.size() && k < labels[i].size() ? labels[i][k]
-                                                                        : core::label::kUnlabeled);
+      out[i].labels.push_back(k < scan_labels.size() ? scan_labels[k] : core::label::kUnlabeled);
     }
   }
   return out;
@@ -112,9 +112,8 @@ std::vector<core::Box3> toWorldFrame(const std::vector<core::Box3>& boxes_lidar,
 
 BoxesStageResult runBoxes(const io::Sequence& seq, const core::ScanSource& scans,
                           const std::vector<Eigen::Isometry3d>& poses,
-                          const std::vector<std::vector<uint16_t>>& labels,
-                          const ScanValues<uint8_t>& moving, const BoxesStageConfig& config,
-                          const Progress& progress) {
+                          const ScanValues<uint16_t>& labels, const ScanValues<uint8_t>& moving,
+                          const BoxesStageConfig& config, const Progress& progress) {
   BoxesStageResult r;
   if (!config.enabled) return r;
   r.ran = true;

@@ -57,9 +57,8 @@ struct BoxesStageResult {
 // size); moving: the fusion stage's moving flags.
 BoxesStageResult runBoxes(const io::Sequence& seq, const core::ScanSource& scans,
                           const std::vector<Eigen::Isometry3d>& poses,
-                          const std::vector<std::vector<uint16_t>>& labels,
-                          const ScanValues<uint8_t>& moving, const BoxesStageConfig& config,
-                          const Progress& progress = {});
+                          const ScanValues<uint16_t>& labels, const ScanValues<uint8_t>& moving,
+                          const BoxesStageConfig& config, const Progress& progress = {});
 
 // Boxes of the world frame moved into the LiDAR frame of pose T_world_lidar (centre, yaw and
 // velocity).

@@ -118,7 +118,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
     if (r.has_semantics && config.accumulate)
       for (std::size_t i = 0; i < n; ++i)
-        accumulator.addScan(*scans.scan(i), image.lifted[i], matches.get(i));
+        accumulator.addScan(*scans.scan(i), image.lifted.get(i), matches.get(i));
     r.map_labels = accumulator.labels();
     r.accumulate_s = secondsSince(t0);
 
@@ -175,17 +175,17 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   // Frames are independent: in parallel (the map index is read-only).
   const auto frameOutputs = [&](std::size_t i) {
     const auto scan = scans.scan(i);
+    const std::vector<uint16_t> lifted = r.has_semantics ? image.lifted.get(i) : no_labels;
     outputs::MapReadout read = outputs::readOffMaps(
         *scan, poses[i], index, matches.get(i), r.in_refined, from_map ? &r.map_labels : nullptr,
-        from_map ? image.lifted[i] : no_labels, config.semantics,
-        config.moving.no_correspondence_m);
+        from_map ? lifted : no_labels, config.semantics, config.moving.no_correspondence_m);
     matches.release(i);
     FrameOut& o = batch[i % kBatch];
     if (from_map) {  // per-scan semantics: off the propagated map M and off M_refined
       o.propagated = std::move(read.propagated);
       o.labels = std::move(read.refined);
     } else if (r.has_semantics) {
-      o.propagated = o.labels = image.lifted[i];  // ablation: the scan's own labels
+      o.propagated = o.labels = lifted;  // ablation: the scan's own labels
     } else {
       o.propagated.assign(scan->size(), 0);
       o.labels.assign(scan->size(), 0);
@@ -202,8 +202,9 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
       if (gt && gt->size() == points) {
         r.has_scores = true;
         if (r.has_semantics) {
-          score(o.propagated, *gt, image.in_view[i], r.propagated_all, r.propagated_in_view);
-          score(o.labels, *gt, image.in_view[i], r.final_all, r.final_in_view);
+          const std::vector<uint8_t> in_view = image.in_view.get(i);
+          score(o.propagated, *gt, in_view, r.propagated_all, r.propagated_in_view);
+          score(o.labels, *gt, in_view, r.final_all, r.final_in_view);
         }
         r.mos.addFlags(o.moving, *gt);
       }

@@ -45,21 +45,28 @@ image::LiftResult liftFrame(const io::Sequence& seq, std::size_t frame,
 ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const Progress& progress,
-                               const std::filesystem::path& seg2d_dir) {
+                               const std::filesystem::path& seg2d_dir,
+                               const std::filesystem::path& work_dir) {
   const auto source = makeLabelSource(config.labels, seq);
-  return runImageStage(seq, scans, T_world_scan, config, source.get(), progress, seg2d_dir);
+  return runImageStage(seq, scans, T_world_scan, config, source.get(), progress, seg2d_dir,
+                       work_dir);
 }
 
 ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const LabelSource* source,
-                               const Progress& progress, const std::filesystem::path& seg2d_dir) {
+                               const Progress& progress, const std::filesystem::path& seg2d_dir,
+                               const std::filesystem::path& work_dir) {
   const auto start = std::chrono::steady_clock::now();
   ImageStageResult r;
   if (!source) return r;
   r.ran = true;
   r.source = source->describe();
   const std::size_t n = seq.numFrames();
+  if (!work_dir.empty()) {
+    r.lifted = ScanValues<uint16_t>::onDisk(work_dir, "lifted_labels");
+    r.in_view = ScanValues<uint8_t>::onDisk(work_dir, "lifted_in_view");
+  }
   r.lifted.resize(n);
   r.in_view.resize(n);
   double eval_s = 0;  // scoring against ground truth, not part of the stage's runtime
@@ -80,8 +87,8 @@ ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& 
     const auto scan = i < scans.size() ? scans.scan(i) : nullptr;
     const auto& points = scan ? *scan : kNoPoints;
     if (points.empty() || !any) {
-      r.lifted[i].assign(points.size(), 0);
-      r.in_view[i].assign(points.size(), 0);
+      r.lifted.set(i, std::vector<uint16_t>(points.size(), 0));
+      r.in_view.set(i, std::vector<uint8_t>(points.size(), 0));
       continue;
     }
     const image::LiftResult lifted = liftFrame(seq, i, points, maps, T_world_scan, config);
@@ -102,10 +109,11 @@ ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& 
       }
     }
     eval_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
-    r.lifted[i] = lifted.labels;
-    r.in_view[i].resize(points.size());
+    std::vector<uint8_t> in_view(points.size());
     for (std::size_t k = 0; k < points.size(); ++k)
-      r.in_view[i][k] = lifted.view[k] != image::PointView::kOutside;
+      in_view[k] = lifted.view[k] != image::PointView::kOutside;
+    r.lifted.set(i, lifted.labels);
+    r.in_view.set(i, std::move(in_view));
   }
   if (progress) progress("lifting", static_cast<int>(n), static_cast<int>(n));
   r.lifting_s =

@@ -16,6 +16,7 @@
 #include "unilips/io/sequence.hpp"
 #include "unilips/pipeline/label_source.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
+#include "unilips/pipeline/scan_values.hpp"
 
 namespace unilips::pipeline {
 
@@ -26,10 +27,10 @@ struct ImageStageConfig {
 };
 
 struct ImageStageResult {
-  bool ran = false;                           // false: no label source (stage skipped)
-  std::string source;                         // LabelSource::describe()
-  std::vector<std::vector<uint16_t>> lifted;  // per frame, per point (0 = no label)
-  std::vector<std::vector<uint8_t>> in_view;  // per frame, per point: inside a camera image
+  bool ran = false;             // false: no label source (stage skipped)
+  std::string source;           // LabelSource::describe()
+  ScanValues<uint16_t> lifted;  // per frame, per point (0 = no label)
+  ScanValues<uint8_t> in_view;  // per frame, per point: inside a camera image
   std::size_t points_inside = 0, points_occluded = 0, points_labelled = 0;
   std::size_t frames_without_maps = 0;            // frames where no camera had a label map
   bool has_scores = false;                        // the log has per-point ground truth
@@ -50,17 +51,20 @@ Eigen::Isometry3d exposureFromScan(const io::Sequence& seq, std::size_t camera, 
                                    const std::vector<Eigen::Isometry3d>& T_world_scan);
 
 // seg2d_dir (optional): where maps computed here (the ensemble) are written as
-// <seg2d_dir>/<camera>/<frame>.png, SemanticKITTI ids.
+// <seg2d_dir>/<camera>/<frame>.png, SemanticKITTI ids. work_dir (optional): where the lifted
+// labels and in-view flags are kept (ScanValues on disk); empty = in memory.
 ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const Progress& progress = {},
-                               const std::filesystem::path& seg2d_dir = {});
+                               const std::filesystem::path& seg2d_dir = {},
+                               const std::filesystem::path& work_dir = {});
 // The same with a source made beforehand (makeLabelSource), e.g. to fail on a bad model before
 // the LiDAR branch runs; nullptr = stage skipped.
 ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& scans,
                                const std::vector<Eigen::Isometry3d>& T_world_scan,
                                const ImageStageConfig& config, const LabelSource* source,
                                const Progress& progress = {},
-                               const std::filesystem::path& seg2d_dir = {});
+                               const std::filesystem::path& seg2d_dir = {},
+                               const std::filesystem::path& work_dir = {});
 
 }  // namespace unilips::pipeline

@@ -114,10 +114,15 @@ std::string memoryNote() {
                      : fmt::format("  memory: resident {} MB, peak {} MB\n", rss, peak);
 }
 
-// Frees per-scan arrays no later stage reads (a vector's clear keeps its capacity).
+// Frees per-scan arrays no later stage reads (a vector's clear keeps its capacity; a
+// ScanValues' file goes with it).
 template <class T>
 void release(std::vector<std::vector<T>>& per_scan) {
   std::vector<std::vector<T>>().swap(per_scan);
+}
+template <class T>
+void release(ScanValues<T>& per_scan) {
+  per_scan = ScanValues<T>{};
 }
 
 }  // namespace
@@ -211,11 +216,12 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   release(lidar.moving);  // f_mos's flags: read by the mapping stage only
 
   ImageStageResult lifted;
-  if (!skipped(kImage, loadImageState(statePath(tmp, kImage), keys[kImage], lifted))) {
+  if (!skipped(kImage,
+               loadImageState(statePath(tmp, kImage), keys[kImage], lifted, tmp / "state"))) {
     begin(kImage, {"seg2d", "lifted"});
     needScans();
     lifted = runImageStage(*seq, scans, T_world_scan, config.image, label_source.get(), progress,
-                           tmp / "seg2d");
+                           tmp / "seg2d", tmp / "state");
     writeImageOutputs(tmp, *seq, lifted);
     addImageMetrics(lifted, stamp.metrics);
     finish(kImage, imageLogLines(lifted));
@@ -275,7 +281,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   io::writeTextAtomic(tmp / "run.yaml", runYaml(input, config));
   if (fs::exists(out)) fs::remove_all(out);
   scans.remove();
-  fused = FusionStageResult{};  // its temporary per-scan files
+  fused = FusionStageResult{};  // the temporary per-scan files
+  lifted = ImageStageResult{};
   fs::rename(tmp, out);
   guard.done = true;
   return summary;

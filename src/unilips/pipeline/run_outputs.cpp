@@ -36,8 +36,10 @@ void writeMappingOutputs(const fs::path& dir, const MappingStageResult& r) {
 void writeImageOutputs(const fs::path& dir, const io::Sequence& seq, const ImageStageResult& r) {
   if (!r.ran) return;
   for (std::size_t i = 0; i < seq.numFrames(); ++i)
-    io::writeLabels(dir / "lifted" / (seq.frameName(i) + ".label"),
-                    std::vector<uint32_t>(r.lifted[i].begin(), r.lifted[i].end()));
+    io::writeLabels(dir / "lifted" / (seq.frameName(i) + ".label"), [&] {
+      const std::vector<uint16_t> lifted = r.lifted.get(i);
+      return std::vector<uint32_t>(lifted.begin(), lifted.end());
+    }());
 }
 
 void writeFusionOutputs(const fs::path& dir, const io::Sequence& seq, const mapping::StaticMap& map,

@@ -241,8 +241,8 @@ void saveImageState(const fs::path& path, const StageStamp& stamp, const ImageSt
   writeStamp(w, stamp);
   w.pod(r.ran);
   w.str(r.source);
-  w.vecs(r.lifted);
-  w.vecs(r.in_view);
+  w.values(r.lifted);
+  w.values(r.in_view);
   w.pod(r.points_inside);
   w.pod(r.points_occluded);
   w.pod(r.points_labelled);
@@ -252,12 +252,17 @@ void saveImageState(const fs::path& path, const StageStamp& stamp, const ImageSt
   w.commit();
 }
 
-std::optional<StageStamp> loadImageState(const fs::path& path, uint64_t key, ImageStageResult& r) {
+std::optional<StageStamp> loadImageState(const fs::path& path, uint64_t key, ImageStageResult& r,
+                                         const fs::path& work_dir) {
+  if (!work_dir.empty()) {
+    r.lifted = ScanValues<uint16_t>::onDisk(work_dir, "lifted_labels");
+    r.in_view = ScanValues<uint8_t>::onDisk(work_dir, "lifted_in_view");
+  }
   return load(path, key, [&](Reader& in) {
     in.pod(r.ran);
     in.str(r.source);
-    in.vecs(r.lifted);
-    in.vecs(r.in_view);
+    in.values(r.lifted);
+    in.values(r.in_view);
     in.pod(r.points_inside);
     in.pod(r.points_occluded);
     in.pod(r.points_labelled);

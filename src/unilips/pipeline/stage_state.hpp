@@ -45,8 +45,11 @@ std::optional<StageStamp> loadMappingState(const std::filesystem::path& path, ui
 
 void saveImageState(const std::filesystem::path& path, const StageStamp& stamp,
                     const ImageStageResult& r);
+// work_dir: where the lifted labels and in-view flags are kept (as runImageStage's); empty = in
+// memory.
 std::optional<StageStamp> loadImageState(const std::filesystem::path& path, uint64_t key,
-                                         ImageStageResult& r);
+                                         ImageStageResult& r,
+                                         const std::filesystem::path& work_dir = {});
 
 void saveFusionState(const std::filesystem::path& path, const StageStamp& stamp,
                      const FusionStageResult& r);

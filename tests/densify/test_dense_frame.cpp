@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "../support/pose.hpp"
 #include "unilips/outputs/densify/dense_frame.hpp"
 
 namespace {
@@ -21,14 +22,7 @@ using unilips::densify::StaticMapTiles;
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::Isometry3d pose(double x, double y, double z, double yaw, double roll) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(x, y, z);
-  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return T;
-}
+using unilips::test::pose;
 
 TEST(DenseFrameTiles, GatherEqualsABruteForceRangeCrop) {
   std::mt19937 rng(7);

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "../support/pose.hpp"
 #include "unilips/outputs/densify/dense_frame.hpp"
 
 namespace {
@@ -20,14 +21,7 @@ using unilips::densify::MapCrop;
 using unilips::densify::PlacedObject;
 using unilips::densify::StaticMapTiles;
 
-Eigen::Isometry3d pose(double x, double y, double z, double yaw, double roll) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(x, y, z);
-  T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return T;
-}
+using unilips::test::pose;
 
 // A street grid: ground every 0.4 m, and building blocks (facades every 0.3 m, 8-30 m tall)
 // between 12 m wide streets along x and y every 60 m; label 40 ground, 50 building.

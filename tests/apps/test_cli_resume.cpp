@@ -72,6 +72,10 @@ TEST(CliResume, KilledInTheMiddleOfAStageAndRunAgainGivesTheSameFiles) {
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(fs::exists(partial / "state" / "image.bin"));
   EXPECT_FALSE(fs::exists(partial / "state" / "fusion.bin")) << "the fusion stage had finished";
+  std::size_t killed_temporaries = 0;  // the killed run's per-scan files (scans, labels, matches)
+  for (const auto& e : fs::directory_iterator(partial / "state"))
+    killed_temporaries += e.path().extension() == ".tmp";
+  EXPECT_GE(killed_temporaries, 3u);
 
   ASSERT_EQ(run({"run", "--input", drive, "--out", out}), 0)
       << unilips::test::fileBytes(tempPath("log.txt"));
@@ -81,6 +85,9 @@ TEST(CliResume, KilledInTheMiddleOfAStageAndRunAgainGivesTheSameFiles) {
             std::string::npos);
   unilips::test::expectSameOutputs(whole, out);
   unilips::test::expectSameOutputs(out, whole);
+  for (const auto& e :
+       fs::recursive_directory_iterator(out))  // none left, the killed run's neither
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   for (const auto& p : {drive, whole, out}) fs::remove_all(p);
   fs::remove(log);
   fs::remove(tempPath("log.txt"));

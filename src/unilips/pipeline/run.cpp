@@ -153,6 +153,9 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     }
   } guard{tmp, prepareWorkFolder(out, tmp, config.overwrite)};
   fs::create_directories(tmp / "state");
+  // A killed run leaves its temporary per-scan files (*.tmp): they are rebuilt, never resumed.
+  for (const auto& e : fs::directory_iterator(tmp / "state"))
+    if (e.path().extension() == ".tmp") fs::remove(e.path());
 
   RunSummary summary;
   summary.frames = n;

@@ -4,17 +4,12 @@
 #include <cmath>
 #include <numeric>
 
+#include "unilips/core/hash.hpp"
+
 namespace unilips::dynamics {
 namespace {
 
-// splitmix64 finaliser: packed keys of neighbouring voxels differ in few bits.
-uint64_t mix(uint64_t k) {
-  k ^= k >> 31;
-  k *= 0x7fb5d329728ea185ULL;
-  k ^= k >> 27;
-  k *= 0x81dadef4bc2dd44dULL;
-  return k ^ (k >> 33);
-}
+using core::mixBits;
 
 int32_t findRoot(std::vector<int32_t>& parent, int32_t i) {
   while (parent[i] != i) {
@@ -43,7 +38,7 @@ VoxelTable::VoxelTable(std::size_t expected_keys) {
 
 std::pair<int32_t, bool> VoxelTable::emplace(uint64_t key, int32_t value) {
   if (2 * (size_ + 1) > slots_.size()) grow();
-  for (uint64_t h = mix(key) & mask_;; h = (h + 1) & mask_) {
+  for (uint64_t h = mixBits(key) & mask_;; h = (h + 1) & mask_) {
     Slot& s = slots_[h];
     if (s.value < 0) {
       s = Slot{key, value};
@@ -55,7 +50,7 @@ std::pair<int32_t, bool> VoxelTable::emplace(uint64_t key, int32_t value) {
 }
 
 int32_t VoxelTable::find(uint64_t key) const {
-  for (uint64_t h = mix(key) & mask_;; h = (h + 1) & mask_) {
+  for (uint64_t h = mixBits(key) & mask_;; h = (h + 1) & mask_) {
     const Slot& s = slots_[h];
     if (s.value < 0) return -1;
     if (s.key == key) return s.value;

@@ -9,17 +9,18 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "unilips/core/hash.hpp"
 #include "unilips/fusion/map_index_grid.hpp"
 
 namespace unilips::fusion {
 
+using core::mixBits;
 using grid::blockKey;
 using grid::cellCoord;
 using grid::kBlockCells;
 using grid::kEmpty;
 using grid::kLimit;
 using grid::localCell;
-using grid::mix;
 using grid::pack;
 using grid::unpack;
 
@@ -85,7 +86,7 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
   table_mask_ = table_size - 1;
   table_.assign(table_size, Slot{kEmpty, 0, 0});
   auto insert = [&](uint64_t key, uint32_t begin, uint32_t end) {
-    uint64_t h = mix(key) & table_mask_;
+    uint64_t h = mixBits(key) & table_mask_;
     while (table_[h].key != kEmpty) h = (h + 1) & table_mask_;
     table_[h] = Slot{key, begin, end};
   };
@@ -113,7 +114,7 @@ MapIndex::Range MapIndex::findCell(int64_t x, int64_t y, int64_t z, BlockMemo* m
   const uint64_t key = blocked_ ? blockKey(x, y, z) : pack(x, y, z);
   if (blocked_ && memo && memo->key == key)
     return memo->block ? memo->block[localCell(x, y, z)] : Range{};
-  for (uint64_t h = mix(key) & table_mask_;; h = (h + 1) & table_mask_) {
+  for (uint64_t h = mixBits(key) & table_mask_;; h = (h + 1) & table_mask_) {
     const Slot& slot = table_[h];  // key and range (or block) in one cache line
     if (slot.key == key) {
       if (!blocked_) return {slot.begin, slot.end};

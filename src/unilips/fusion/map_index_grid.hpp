@@ -1,6 +1,6 @@
 #pragma once
-// Internal to MapIndex (map_index.cpp, map_index_queries.cpp): cell keys, the key hash, blocks
-// of cells and the cell coordinate of a point.
+// Internal to MapIndex (map_index.cpp, map_index_queries.cpp): cell keys, blocks
+// of cells and the cell coordinate of a point (the key hash is core::mixBits).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -21,15 +21,6 @@ inline uint64_t pack(int64_t x, int64_t y, int64_t z) {
 
 inline int64_t unpack(uint64_t key, int axis) {
   return static_cast<int64_t>((key >> ((2 - axis) * kBits)) & kAxisMask) - kOffset;
-}
-
-// splitmix64 finaliser: packed keys of neighbouring cells differ in few bits.
-inline uint64_t mix(uint64_t k) {
-  k ^= k >> 31;
-  k *= 0x7fb5d329728ea185ULL;
-  k ^= k >> 27;
-  k *= 0x81dadef4bc2dd44dULL;
-  return k ^ (k >> 33);
 }
 
 // Key of the block of cell (x, y, z) and the cell's place in it (blocks of 4 x 4 x 4 cells;

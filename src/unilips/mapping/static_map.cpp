@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "unilips/core/hash.hpp"
 #include "unilips/core/voxel_hash_map.hpp"
 
 namespace unilips::mapping {
@@ -44,14 +45,9 @@ int64_t tileOf(const int (&v)[3]) {
 
 // splitmix64 finaliser of the packed voxel coordinates.
 uint64_t voxelHash(const int (&v)[3]) {
-  uint64_t k =
+  return core::mixBits(
       (static_cast<uint64_t>(static_cast<uint32_t>(v[0])) << 32 | static_cast<uint32_t>(v[1])) ^
-      static_cast<uint64_t>(static_cast<uint32_t>(v[2])) * 0x9e3779b97f4a7c15ULL;
-  k ^= k >> 31;
-  k *= 0x7fb5d329728ea185ULL;
-  k ^= k >> 27;
-  k *= 0x81dadef4bc2dd44dULL;
-  return k ^ (k >> 33);
+      static_cast<uint64_t>(static_cast<uint32_t>(v[2])) * 0x9e3779b97f4a7c15ULL);
 }
 
 // The voxels are split by hash into this many shards, each filled by one task; the finished

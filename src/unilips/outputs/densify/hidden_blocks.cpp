@@ -92,7 +92,9 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
   const detail::BinGrid grid(culling);
   RangeGrid r_min(grid, culling);
   // Per point taken (occluders first): its bin, range and, for map points, sorted index (the
-  // sensor-frame point is computed again for the few that stay: 12 bytes less per point).
+  // sensor-frame point is computed again for the visible ones: 12 bytes less per point). Kept
+  // by the calling thread across calls; nothing below waits on TBB, so no other call can run on
+  // this thread in the meantime and share them.
   thread_local std::vector<uint32_t> bin, taken_index;
   thread_local std::vector<float> range;
   bin.clear(), range.clear(), taken_index.clear();

@@ -134,13 +134,20 @@ densify:                  # dense scans and depth maps (§3.4; src/unilips/outpu
   enabled: true
   write_scans: true       # dense/velodyne/<frame>.bin: ~12 MB per hdl64 frame
   tracked_objects: true   # re-introduce each tracked object's accumulated points at its box pose
-  cull_per_camera: true   # ours: depth maps cull again about each camera centre
+  cull_per_camera: false  # ours: depth maps cull again about each camera centre (measured worse)
   depth_window_half_px: 2 # ours: and over a sliding 5x5 window in the image (0 = off)
+  depth_edge_half_px: 2   # ours: clear pixels within 2 px of a much farther one (0 = off)
+  compensate_ego_motion: true  # depth maps at the image's timestamp (ego motion since the scan)
   max_range_m: 250        # map points farther from the sensor are not used, m
   skip_hidden_blocks: true  # skip 2 m map blocks hidden whole behind nearer points (same output, faster)
+  seen_through: true      # ours: drop map / object points the raw scan's beams passed through
+  seen_through_azimuth_deg: 0.2    # its bins: about one beam of an hdl64 each way, deg
+  seen_through_elevation_deg: 0.4
+  seen_through_base_m: 1.0         # seen through: nearest return in the bin beyond r + base + alpha r
+  seen_through_alpha: 0.05
   culling_rule: adaptive  # paper: r <= r_min + base_m + alpha r; also none | fixed | zbuffer
-  azimuth_bin_deg: 0.2    # spherical bins (the paper gives none), deg
-  elevation_bin_deg: 0.2
+  azimuth_bin_deg: 0.1    # spherical bins (the paper gives none; measured), deg
+  elevation_bin_deg: 0.1
   alpha: 0.05             # T(r) = base_m + alpha r (the paper: "alpha small")
   base_m: 1.0             # the paper's 1 m
   fixed_threshold_m: 1.0  # culling_rule fixed: r <= r_min + this

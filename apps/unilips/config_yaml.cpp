@@ -78,6 +78,7 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
                          "min_samples and min_hits >= 1, max_misses >= 0, distances > 0");
   auto& d = c.densify;
   auto& cu = d.frame.culling;
+  auto& st = d.frame.seen_through;
   applySection(
       file, root, "densify",
       {{"enabled", [&](const YAML::Node& n) { d.enabled = n.as<bool>(); }},
@@ -85,6 +86,16 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
        {"tracked_objects", [&](const YAML::Node& n) { d.tracked_objects = n.as<bool>(); }},
        {"cull_per_camera", [&](const YAML::Node& n) { d.cull_per_camera = n.as<bool>(); }},
        {"depth_window_half_px", [&](const YAML::Node& n) { d.depth_window_half_px = n.as<int>(); }},
+       {"depth_edge_half_px", [&](const YAML::Node& n) { d.depth_edge_half_px = n.as<int>(); }},
+       {"compensate_ego_motion",
+        [&](const YAML::Node& n) { d.compensate_ego_motion = n.as<bool>(); }},
+       {"seen_through", [&](const YAML::Node& n) { st.enabled = n.as<bool>(); }},
+       {"seen_through_azimuth_deg",
+        [&](const YAML::Node& n) { st.azimuth_bin_deg = n.as<double>(); }},
+       {"seen_through_elevation_deg",
+        [&](const YAML::Node& n) { st.elevation_bin_deg = n.as<double>(); }},
+       {"seen_through_base_m", [&](const YAML::Node& n) { st.base_m = n.as<double>(); }},
+       {"seen_through_alpha", [&](const YAML::Node& n) { st.alpha = n.as<double>(); }},
        {"max_range_m", [&](const YAML::Node& n) { d.frame.max_range_m = n.as<double>(); }},
        {"skip_hidden_blocks",
         [&](const YAML::Node& n) { d.frame.skip_hidden_blocks = n.as<bool>(); }},
@@ -105,9 +116,13 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
        {"alpha", [&](const YAML::Node& n) { cu.alpha = n.as<double>(); }},
        {"base_m", [&](const YAML::Node& n) { cu.base_m = n.as<double>(); }},
        {"fixed_threshold_m", [&](const YAML::Node& n) { cu.fixed_threshold_m = n.as<double>(); }}});
-  if (!(d.frame.max_range_m > 0) || d.depth_window_half_px < 0 || !(cu.azimuth_bin_deg > 0) ||
-      !(cu.elevation_bin_deg > 0) || cu.alpha < 0 || cu.base_m < 0 || cu.fixed_threshold_m < 0)
-    throw io::InputError(file, "densify: range and bins must be > 0, thresholds >= 0");
+  const auto bad_bin = [](double deg) { return !(deg > 0 && deg <= 360); };
+  if (!(d.frame.max_range_m > 0) || d.depth_window_half_px < 0 || d.depth_edge_half_px < 0 ||
+      bad_bin(cu.azimuth_bin_deg) || bad_bin(cu.elevation_bin_deg) || cu.alpha < 0 ||
+      cu.base_m < 0 || cu.fixed_threshold_m < 0 || bad_bin(st.azimuth_bin_deg) ||
+      bad_bin(st.elevation_bin_deg) || !(st.base_m >= 0) || !(st.alpha >= 0))
+    throw io::InputError(file,
+                         "densify: range > 0, bins in (0, 360] deg, windows and thresholds >= 0");
 }
 
 }  // namespace

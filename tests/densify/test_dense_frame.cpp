@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -189,6 +190,49 @@ TEST(DenseFrame, WithoutCullingEverythingInRangeIsKept) {
             s.raw.size() + (s.map_sensor.size() - 1) + s.object.points_object.size());
   EXPECT_EQ(f.labels[0], 0);  // raw labels and intensities default to 0
   EXPECT_EQ(f.intensity[0], 0.f);
+}
+
+// A ghost in the map (8 m, in front of the raw returns at 15 m of columns 2..3) and object
+// points placed in front of them (5 m, columns 5..6): the culling keeps both (they are nearest
+// in their bins), the raw scan's free space drops both, and nothing else changes.
+TEST(DenseFrame, PointsTheRawScanSawThroughAreDropped) {
+  Scene s = scene();
+  std::size_t ghosts = 0, placed_off = 0;
+  for (int c = 2; c < 7; ++c)
+    for (int r = 0; r < 20; ++r) {
+      const Eigen::Vector3d d = binCentre(kCol0 + c, kRow0 + r);
+      if (c < 4) {
+        s.map_sensor.push_back((8.0 * d).cast<float>());
+        s.map_labels.push_back(10);
+        ++ghosts;
+      } else if (c >= 5) {
+        s.object.points_object.push_back((5.0 * d).cast<float>() - Eigen::Vector3f(2.f, 0.f, 0.f));
+        ++placed_off;
+      }
+    }
+  const StaticMapTiles map(s.map_sensor, s.map_labels);
+  DenseFrameConfig off;
+  off.seen_through.enabled = false;
+  const auto count = [&](const DenseFrameConfig& config) {
+    const DenseFrame f =
+        densifyFrame(map, Eigen::Isometry3d::Identity(), s.raw, {}, {}, {s.object}, config);
+    std::size_t ghost = 0, near_object = 0;
+    for (std::size_t i = s.raw.size(); i < f.points.size(); ++i) {
+      const double r = f.points[i].cast<double>().norm();
+      ghost += f.source[i] == static_cast<uint8_t>(PointSource::map) && std::abs(r - 8.0) < 1e-3;
+      near_object +=
+          f.source[i] == static_cast<uint8_t>(PointSource::object) && std::abs(r - 5.0) < 1e-3;
+    }
+    return std::array<std::size_t, 3>{f.points.size(), ghost, near_object};
+  };
+  const auto with = count(DenseFrameConfig{}), without = count(off);
+  EXPECT_EQ(without[1], ghosts);
+  EXPECT_EQ(without[2], placed_off);
+  EXPECT_EQ(with[1], 0u);
+  EXPECT_EQ(with[2], 0u);
+  // The object points leave before the culling, so the map's 15 m copies behind them (columns
+  // 5..6) come back; the ghosts leave after it, so the copies behind them stay culled.
+  EXPECT_EQ(with[0] + ghosts + placed_off, without[0] + 2 * 20);
 }
 
 TEST(DenseFrame, RejectsMismatchedRawAttributes) {

@@ -115,5 +115,30 @@ TEST(DepthMapCulling, WindowClearsBackgroundBetweenSparseForegroundPixels) {
   EXPECT_THROW(cullDepthImage(wrong, 1, 1.0, 0.05), std::invalid_argument);
 }
 
+// A 10 x 10 px foreground square at 10 m on a full 50 m background: the edge rule clears the
+// foreground pixels within 2 px of the background (the outer two rings), the window rule the
+// background pixels within 2 px of the foreground; each reads the image as given.
+TEST(DepthMapCulling, EdgeRuleClearsTheForegroundBorder) {
+  cv::Mat background(30, 30, CV_32FC1, cv::Scalar(50.0f));
+  background(cv::Rect(10, 10, 10, 10)).setTo(10.0f);
+  cv::Mat edge_only = background.clone();
+  EXPECT_EQ(cullDepthImage(edge_only, 0, 1.0, 0.05, 2), 100u - 36u);
+  EXPECT_EQ(edge_only.at<float>(11, 11), 0.0f);   // second ring: cleared
+  EXPECT_EQ(edge_only.at<float>(12, 12), 10.0f);  // inner 6 x 6: kept
+  EXPECT_EQ(edge_only.at<float>(17, 17), 10.0f);
+  EXPECT_EQ(edge_only.at<float>(9, 9), 50.0f);  // the background is not a border
+  EXPECT_EQ(cv::countNonZero(edge_only), 900 - 64);
+  cv::Mat both = background.clone();
+  // Window rule: the 14 x 14 square around the foreground less the foreground itself.
+  EXPECT_EQ(cullDepthImage(both, 2, 1.0, 0.05, 2), (100u - 36u) + (196u - 100u));
+  EXPECT_EQ(both.at<float>(8, 8), 0.0f);
+  EXPECT_EQ(both.at<float>(7, 7), 50.0f);
+  EXPECT_EQ(both.at<float>(14, 14), 10.0f);
+  // Within the tolerance (1 m + 5 %) nothing is an edge.
+  cv::Mat gentle(30, 30, CV_32FC1, cv::Scalar(11.0f));
+  gentle(cv::Rect(10, 10, 10, 10)).setTo(10.0f);
+  EXPECT_EQ(cullDepthImage(gentle, 2, 1.0, 0.05, 2), 0u);
+}
+
 }  // namespace
 }  // namespace unilips::densify

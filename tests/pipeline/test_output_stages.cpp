@@ -43,6 +43,9 @@ class OutputStages : public ::testing::Test {
     none.densify.frame.culling.rule = densify::CullingRule::none;
     none.densify.cull_per_camera = false;
     none.densify.depth_window_half_px = 0;
+    none.densify.depth_edge_half_px = 0;
+    none.densify.frame.seen_through.enabled = false;
+    none.densify.compensate_ego_motion = false;  // depth maps as of the scan's time
     pipeline::runPipeline(base_ / "drive", base_ / "none", none);
   }
   static void TearDownTestSuite() { fs::remove_all(base_); }
@@ -102,6 +105,28 @@ TEST_F(OutputStages, CullingMakesDenseDepthBetterThanPlainAccumulation) {
   EXPECT_GE(m["depth.density_ratio_0_80"].get<double>(), 2.0);
   EXPECT_GT(m["depth.coverage_pct_0_80"].get<double>(),
             2 * m["depth.raw_coverage_pct_0_80"].get<double>());
+}
+
+// The defaults against the raw scan's own depth maps, bin by bin where both have pixels; and
+// the raw maps moved to the exposure time (the simulated camera fires 10 ms after the scan)
+// are nearer the truth than those as of the scan's time.
+TEST_F(OutputStages, DenseDepthBeatsTheRawScanInEveryBin) {
+  const auto m = readJson(base_ / "out/metrics.json");
+  const auto n = readJson(base_ / "none/metrics.json");
+  int bins = 0;
+  for (const char* bin : {"0_80", "80_150", "150_250"}) {
+    const std::string dense = std::string("depth.mae_") + bin,
+                      raw = "depth.raw_mae_" + std::string(bin);
+    if (!m.contains(dense) || !m[dense].is_number() || !m[raw].is_number()) continue;
+    ++bins;
+    std::printf("depth MAE %s m: dense %.3f, raw %.3f\n", bin, m[dense].get<double>(),
+                m[raw].get<double>());
+    EXPECT_LT(m[dense].get<double>(), m[raw].get<double>()) << bin;
+  }
+  EXPECT_GE(bins, 1);
+  std::printf("raw MAE 0-80 m at the exposure time %.3f, at the scan's time %.3f\n",
+              m["depth.raw_mae_0_80"].get<double>(), n["depth.raw_mae_0_80"].get<double>());
+  EXPECT_LT(m["depth.raw_mae_0_80"].get<double>(), 0.95 * n["depth.raw_mae_0_80"].get<double>());
 }
 
 TEST_F(OutputStages, DenseFilesHoldTheRawScanAndMore) {

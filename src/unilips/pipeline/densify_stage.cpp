@@ -10,6 +10,7 @@
 #include "unilips/io/image_png.hpp"
 #include "unilips/io/kitti_bin.hpp"
 #include "unilips/outputs/densify/depth_map.hpp"
+#include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
@@ -178,15 +179,18 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
       io::writeKittiBin(out / "dense" / "velodyne" / (name + ".bin"), cloud);
     }
     for (std::size_t c = 0; c < cameras.size(); ++c) {
-      cv::Mat depth = densify::projectDepth(visibleFrom(d.points, cameras[c], config), cameras[c]);
+      core::Camera camera = cameras[c];  // as of the exposure: T_cam_lidar * T_exposure_scan
+      if (config.compensate_ego_motion)
+        camera.T_cam_lidar = camera.T_cam_lidar * exposureFromScan(seq, c, i, poses);
+      cv::Mat depth = densify::projectDepth(visibleFrom(d.points, camera, config), camera);
       densify::cullDepthImage(depth, config.depth_window_half_px, config.frame.culling.base_m,
-                              config.frame.culling.alpha);
-      io::writeDepthPng(out / "dense" / ("depth_" + cameras[c].name) / (name + ".png"), depth);
+                              config.frame.culling.alpha, config.depth_edge_half_px);
+      io::writeDepthPng(out / "dense" / ("depth_" + camera.name) / (name + ".png"), depth);
       const auto gt = seq.depth(c, i);
       if (!gt) continue;
       p.gt_depth.push_back(*gt);
       p.dense_depth.push_back(depth);
-      p.raw_depth.push_back(densify::projectDepth(*scan, cameras[c]));
+      p.raw_depth.push_back(densify::projectDepth(*scan, camera));
     }
     p.dense_points = d.points.size();
     p.raw_points = scan->size();

@@ -23,17 +23,33 @@
 
 namespace unilips::pipeline {
 
+// The culling bins of the stage: 0.1 x 0.1 deg, chosen by measurement (BENCHMARK.md "Dense
+// depth": finer bins hide fewer visible points; the library's default is 0.2 deg).
+inline densify::DenseFrameConfig measuredFrameDefaults() {
+  densify::DenseFrameConfig f;
+  f.culling.azimuth_bin_deg = 0.1;
+  f.culling.elevation_bin_deg = 0.1;
+  return f;
+}
+
 struct DensifyStageConfig {
   bool enabled = true;
   bool write_scans = true;      // dense/velodyne/<frame>.bin (the largest output by far)
   bool tracked_objects = true;  // re-introduce tracked objects' accumulated points
-  densify::DenseFrameConfig frame;
+  densify::DenseFrameConfig frame = measuredFrameDefaults();
   // Ours: depth maps cull the dense points again about each camera centre (false: z-buffer of
-  // the LiDAR-culled points only).
-  bool cull_per_camera = true;
+  // the LiDAR-culled points, then the image-space rules below; measured better with them).
+  bool cull_per_camera = false;
   // Ours: and in image space over a sliding window of this half size (px, 0 = off), see
   // densify::cullDepthImage.
   int depth_window_half_px = 2;
+  // Ours: and clears the pixels within this many of a much farther one (the foreground's border,
+  // see densify::cullDepthImage; 0 = off).
+  int depth_edge_half_px = 2;
+  // Depth maps (dense and raw) at the camera's exposure time: the frame is moved by the ego
+  // motion between the scan's reference time and the image's timestamp (refined poses,
+  // interpolated), as the lifting does; false: projected as of the scan's time.
+  bool compensate_ego_motion = true;
   // A tracked object collects the scan's moving points inside its box grown by this, m.
   double object_margin_m = 0.2;
   std::vector<double> bin_edges_m = {0, 80, 150, 250};  // metrics range bins, m

@@ -58,8 +58,10 @@ std::string outputsYaml(const RunConfig& c) {
       "  far_range_m: {}\n  far_min_cluster_size: {}\n  far_min_samples: {}\n"
       "  gate_m: {}\n  min_hits: {}\n  max_misses: {}\n  knot_spacing_s: {}\n"
       "densify:\n  enabled: {}\n  write_scans: {}\n  tracked_objects: {}\n"
-      "  cull_per_camera: {}\n  depth_window_half_px: {}\n  max_range_m: {}\n  skip_hidden_blocks: "
-      "{}\n"
+      "  cull_per_camera: {}\n  depth_window_half_px: {}\n  depth_edge_half_px: {}\n"
+      "  compensate_ego_motion: {}\n  max_range_m: {}\n  skip_hidden_blocks: {}\n"
+      "  seen_through: {}\n  seen_through_azimuth_deg: {}\n  seen_through_elevation_deg: {}\n"
+      "  seen_through_base_m: {}\n  seen_through_alpha: {}\n"
       "  culling_rule: {}\n  "
       "azimuth_bin_deg: {}\n"
       "  elevation_bin_deg: {}\n  alpha: {}\n  base_m: {}\n  fixed_threshold_m: {}\n",
@@ -68,9 +70,11 @@ std::string outputsYaml(const RunConfig& c) {
       b.detect.drop_static_clusters, b.detect.far_range_m, b.detect.far_min_cluster_size,
       b.detect.far_min_samples, b.tracker.gate_m, b.tracker.min_hits, b.tracker.max_misses,
       b.smoothing.knot_spacing_s, d.enabled, d.write_scans, d.tracked_objects, d.cull_per_camera,
-      d.depth_window_half_px, d.frame.max_range_m, d.frame.skip_hidden_blocks,
-      rules[static_cast<int>(cu.rule)], cu.azimuth_bin_deg, cu.elevation_bin_deg, cu.alpha,
-      cu.base_m, cu.fixed_threshold_m);
+      d.depth_window_half_px, d.depth_edge_half_px, d.compensate_ego_motion, d.frame.max_range_m,
+      d.frame.skip_hidden_blocks, d.frame.seen_through.enabled,
+      d.frame.seen_through.azimuth_bin_deg, d.frame.seen_through.elevation_bin_deg,
+      d.frame.seen_through.base_m, d.frame.seen_through.alpha, rules[static_cast<int>(cu.rule)],
+      cu.azimuth_bin_deg, cu.elevation_bin_deg, cu.alpha, cu.base_m, cu.fixed_threshold_m);
 }
 
 }  // namespace

@@ -2,5 +2,6 @@
 # occlusion culling -> dense scans and depth maps. Namespace unilips::densify.
 unilips_module(densify
   SOURCES occlusion_culling.cpp static_map_tiles.cpp hidden_blocks.cpp dense_frame.cpp depth_map.cpp
+          seen_through.cpp
   DEPS unilips::core opencv::core
   PRIVATE_DEPS TBB::tbb)

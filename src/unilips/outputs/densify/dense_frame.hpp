@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "unilips/outputs/densify/occlusion_culling.hpp"
+#include "unilips/outputs/densify/seen_through.hpp"
 #include "unilips/outputs/densify/static_map_tiles.hpp"
 
 namespace unilips::densify {
@@ -27,6 +28,10 @@ struct DenseFrameConfig {
   // by one (StaticMapTiles::gatherVisible): the same dense frame, faster; false = every map
   // point in range goes through the culling (for comparison).
   bool skip_hidden_blocks = true;
+  // Ours: map and object points the raw scan saw through are dropped (RawScanBins): object
+  // points before the culling (so they hide nothing), map points after it (map points culled
+  // behind a dropped one stay culled: the map is culled while it is gathered).
+  SeenThroughConfig seen_through;
 };
 
 enum class PointSource : uint8_t { raw = 0, map = 1, object = 2 };
@@ -41,7 +46,8 @@ struct DenseFrame {
 // The dense frame at pose T_world_lidar: every raw point (real returns, moving ones included,
 // always kept, at any range, and occluding), then the map points within max_range_m and the
 // object points within max_range_m that survive occlusion culling against all points nearer in
-// their bin (raw, map and object points alike). Map and object points carry intensity 0: the map
+// their bin (raw, map and object points alike), less those the raw scan saw through when
+// config.seen_through is enabled. Map and object points carry intensity 0: the map
 // keeps no intensity and an accumulated return's intensity does not transfer to another
 // viewpoint. raw_intensity and raw_labels: one per raw point, or empty (then 0). Throws
 // std::invalid_argument on a size mismatch or a culling configuration visibleMask rejects.

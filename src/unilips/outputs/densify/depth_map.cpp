@@ -30,40 +30,59 @@ cv::Mat projectDepth(const std::vector<Eigen::Vector3f>& points, const core::Cam
 
 namespace unilips::densify {
 
-std::size_t cullDepthImage(cv::Mat& depth, int half_window_px, double base_m, double alpha) {
-  if (depth.type() != CV_32FC1) throw std::invalid_argument("cullDepthImage: needs CV_32FC1");
-  if (half_window_px <= 0 || depth.empty()) return 0;
-  const int rows = depth.rows, cols = depth.cols, h = half_window_px;
-  constexpr float kNone = std::numeric_limits<float>::infinity();
-  // Separable min filter (rows, then columns) of the depth with empty pixels as +infinity.
-  cv::Mat row_min(rows, cols, CV_32FC1), window_min(rows, cols, CV_32FC1);
+namespace {
+
+// Separable min (or max) filter over a (2h+1)^2 window; empty pixels (<= 0) take no part and a
+// window without values gives +infinity (min) or 0 (max).
+cv::Mat windowExtreme(const cv::Mat& depth, int h, bool take_min) {
+  const int rows = depth.rows, cols = depth.cols;
+  const float none = take_min ? std::numeric_limits<float>::infinity() : 0.f;
+  const auto better = [take_min](float a, float b) { return take_min ? a < b : a > b; };
+  cv::Mat row_pass(rows, cols, CV_32FC1), out(rows, cols, CV_32FC1);
   for (int v = 0; v < rows; ++v) {
     const float* d = depth.ptr<float>(v);
-    float* o = row_min.ptr<float>(v);
+    float* o = row_pass.ptr<float>(v);
     for (int u = 0; u < cols; ++u) {
-      float m = kNone;
+      float m = none;
       for (int k = std::max(0, u - h); k <= std::min(cols - 1, u + h); ++k)
-        if (d[k] > 0) m = std::min(m, d[k]);
+        if (d[k] > 0 && better(d[k], m)) m = d[k];
       o[u] = m;
     }
   }
   for (int v = 0; v < rows; ++v) {
-    float* o = window_min.ptr<float>(v);
-    for (int u = 0; u < cols; ++u) o[u] = kNone;
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < cols; ++u) o[u] = none;
     for (int k = std::max(0, v - h); k <= std::min(rows - 1, v + h); ++k) {
-      const float* r = row_min.ptr<float>(k);
-      for (int u = 0; u < cols; ++u) o[u] = std::min(o[u], r[u]);
+      const float* r = row_pass.ptr<float>(k);
+      for (int u = 0; u < cols; ++u)
+        if (better(r[u], o[u])) o[u] = r[u];
     }
   }
+  return out;
+}
+
+}  // namespace
+
+std::size_t cullDepthImage(cv::Mat& depth, int half_window_px, double base_m, double alpha,
+                           int edge_half_px) {
+  if (depth.type() != CV_32FC1) throw std::invalid_argument("cullDepthImage: needs CV_32FC1");
+  if (depth.empty() || (half_window_px <= 0 && edge_half_px <= 0)) return 0;
+  const cv::Mat nearer =
+      half_window_px > 0 ? windowExtreme(depth, half_window_px, true) : cv::Mat();
+  const cv::Mat farther = edge_half_px > 0 ? windowExtreme(depth, edge_half_px, false) : cv::Mat();
   std::size_t cleared = 0;
-  for (int v = 0; v < rows; ++v) {
+  for (int v = 0; v < depth.rows; ++v) {
     float* d = depth.ptr<float>(v);
-    const float* m = window_min.ptr<float>(v);
-    for (int u = 0; u < cols; ++u)
-      if (d[u] > 0 && m[u] < d[u] - static_cast<float>(base_m + alpha * d[u])) {
+    const float* lo = nearer.empty() ? nullptr : nearer.ptr<float>(v);
+    const float* hi = farther.empty() ? nullptr : farther.ptr<float>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      if (!(d[u] > 0)) continue;
+      const auto tolerance = static_cast<float>(base_m + alpha * d[u]);
+      if ((lo && lo[u] < d[u] - tolerance) || (hi && hi[u] > d[u] + tolerance)) {
         d[u] = 0;
         ++cleared;
       }
+    }
   }
   return cleared;
 }

@@ -28,7 +28,14 @@ namespace unilips::densify {
 // bins: a pixel of depth d is cleared when some pixel within half_window_px (a (2h+1)^2 window)
 // is nearer than d - (base_m + alpha d). A sparse foreground leaves gaps between its pixels
 // through which a dense background shows; fixed bins let the background through wherever a bin
-// holds no foreground point. Returns the number of pixels cleared. depth: CV_32FC1, 0 = none.
-std::size_t cullDepthImage(cv::Mat& depth, int half_window_px, double base_m, double alpha);
+// holds no foreground point.
+// With edge_half_px > 0 a pixel is also cleared when some pixel within edge_half_px is farther
+// than d + (base_m + alpha d): the border of a foreground against a far background, where a
+// camera calibration error of a few tenths of a degree or the time between scan and exposure
+// moves the silhouette by a pixel or two, so the point may land on the background. Both rules
+// read the image as given (one clearing does not feed the other). Returns the number of pixels
+// cleared. depth: CV_32FC1, 0 = none; throws std::invalid_argument on another type.
+std::size_t cullDepthImage(cv::Mat& depth, int half_window_px, double base_m, double alpha,
+                           int edge_half_px = 0);
 
 }  // namespace unilips::densify

@@ -1,0 +1,44 @@
+#pragma once
+// Ours: the raw scan as free-space evidence for the dense frame. A map or tracked-object point
+// lies in some direction of the current scan; when every return of the scan in that direction
+// ends well beyond the point, the beams passed through where the point is: at this time that
+// place is empty (a ghost left by a moving object, a tracked object's points placed a little off
+// its silhouette, map points smeared past an edge by pose error). The occlusion culling cannot
+// catch these: it keeps what is nearest in a bin, and a point in free space is nearer than the
+// return behind it.
+//
+// Directions are spherical bins (BinGrid of the culling) sized to about one beam of the scan in
+// each axis, so a bin holds about one return; a bin without returns gives no evidence.
+#include <Eigen/Core>
+#include <vector>
+
+#include "unilips/outputs/densify/spherical_bins.hpp"
+
+namespace unilips::densify {
+
+struct SeenThroughConfig {
+  bool enabled = true;
+  double azimuth_bin_deg = 0.2;    // about one HDL-64 azimuth step at 10 Hz, deg
+  double elevation_bin_deg = 0.4;  // about one HDL-64 ring spacing, deg
+  // p at range r is seen through when the nearest return in its bin is farther than
+  // r + base_m + alpha r (the culling's T(r), so the same slack for grazing surfaces), m.
+  double base_m = 1.0;
+  double alpha = 0.05;
+  double min_range_m = 0.5;  // returns nearer than this (the car itself) give no evidence, m
+};
+
+class RawScanBins {
+ public:
+  // raw_sensor: the scan in its sensor frame. Throws std::invalid_argument on a bin size outside
+  // (0, 360] deg or a negative threshold.
+  RawScanBins(const std::vector<Eigen::Vector3f>& raw_sensor, const SeenThroughConfig& config);
+  // True when the scan saw through p (sensor frame) by the rule above.
+  bool seenThrough(const Eigen::Vector3f& p_sensor) const;
+
+ private:
+  SeenThroughConfig config_;
+  detail::BinGrid grid_;
+  std::vector<float> nearest_m_;  // per bin, +inf when empty
+};
+
+}  // namespace unilips::densify

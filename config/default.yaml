@@ -146,8 +146,8 @@ densify:                  # dense scans and depth maps (§3.4; src/unilips/outpu
   seen_through_base_m: 1.0         # seen through: nearest return in the bin beyond r + base + alpha r
   seen_through_alpha: 0.05
   culling_rule: adaptive  # paper: r <= r_min + base_m + alpha r; also none | fixed | zbuffer
-  azimuth_bin_deg: 0.1    # spherical bins (the paper gives none; measured), deg
-  elevation_bin_deg: 0.1
+  azimuth_bin_deg: 0.2    # spherical bins (the paper gives none); 0.1 is better, slower
+  elevation_bin_deg: 0.2
   alpha: 0.05             # T(r) = base_m + alpha r (the paper: "alpha small")
   base_m: 1.0             # the paper's 1 m
   fixed_threshold_m: 1.0  # culling_rule fixed: r <= r_min + this

@@ -23,20 +23,11 @@
 
 namespace unilips::pipeline {
 
-// The culling bins of the stage: 0.1 x 0.1 deg, chosen by measurement (BENCHMARK.md "Dense
-// depth": finer bins hide fewer visible points; the library's default is 0.2 deg).
-inline densify::DenseFrameConfig measuredFrameDefaults() {
-  densify::DenseFrameConfig f;
-  f.culling.azimuth_bin_deg = 0.1;
-  f.culling.elevation_bin_deg = 0.1;
-  return f;
-}
-
 struct DensifyStageConfig {
   bool enabled = true;
   bool write_scans = true;      // dense/velodyne/<frame>.bin (the largest output by far)
   bool tracked_objects = true;  // re-introduce tracked objects' accumulated points
-  densify::DenseFrameConfig frame = measuredFrameDefaults();
+  densify::DenseFrameConfig frame;
   // Ours: depth maps cull the dense points again about each camera centre (false: z-buffer of
   // the LiDAR-culled points, then the image-space rules below; measured better with them).
   bool cull_per_camera = false;

@@ -19,6 +19,8 @@ using unilips::densify::DenseFrame;
 using unilips::densify::DenseFrameConfig;
 using unilips::densify::MapCrop;
 using unilips::densify::PlacedObject;
+using unilips::densify::RawScanBins;
+using unilips::densify::SeenThroughConfig;
 using unilips::densify::StaticMapTiles;
 
 using unilips::test::pose;
@@ -92,7 +94,7 @@ TEST(HiddenBlocks, TheDenseFrameIsTheSameAsWithEveryMapPointCulled) {
   car.T_sensor_object.translation() = Eigen::Vector3d(8.0, -2.0, 0.0);
   for (float x = -2.f; x <= 2.f; x += 0.1f)
     for (float z = 0.f; z <= 1.5f; z += 0.1f) car.points_object.emplace_back(x, 0.9f, z);
-  std::size_t crop_total = 0, visible_total = 0;
+  std::size_t crop_total = 0, visible_total = 0, seen_through_total = 0;
   for (const CullingConfig& culling : {CullingConfig{}, fixed, zbuffer, coarse}) {
     for (const Eigen::Isometry3d& T : poses) {
       SCOPED_TRACE(testing::Message() << "rule " << static_cast<int>(culling.rule) << " pose "
@@ -117,10 +119,21 @@ TEST(HiddenBlocks, TheDenseFrameIsTheSameAsWithEveryMapPointCulled) {
       EXPECT_TRUE(got.map.points_sensor == want.map.points_sensor);
       EXPECT_EQ(got.map.labels, want.map.labels);
       EXPECT_EQ(got.occluder_visible, want.occluder_visible);
+      // With the raw scan's free space, tested from the culling's bins on one path and from
+      // the points on the other.
+      const RawScanBins free_space(raw, SeenThroughConfig{}, culling);
+      const CulledCrop want_free = cullCrop(crop, raw, culling, &free_space);
+      const CulledCrop got_free =
+          map.gatherVisible(T, config.max_range_m, raw, culling, &free_space);
+      EXPECT_EQ(got_free.map.indices, want_free.map.indices);
+      EXPECT_TRUE(got_free.map.points_sensor == want_free.map.points_sensor);
+      EXPECT_LE(want_free.map.indices.size(), want.map.indices.size());
+      seen_through_total += want.map.indices.size() - want_free.map.indices.size();
       crop_total += crop.indices.size();
       visible_total += want.map.indices.size();
     }
   }
+  EXPECT_GT(seen_through_total, 0u);  // the free-space path was exercised
   // Most of the city lies behind the facades nearest to the sensor (what makes skipping pay).
   EXPECT_LT(static_cast<double>(visible_total), 0.3 * static_cast<double>(crop_total))
       << visible_total << " of " << crop_total;

@@ -23,21 +23,6 @@ void appendVisible(const std::vector<Eigen::Vector3f>& src, const std::vector<ui
   }
 }
 
-// Removes the crop's points the raw scan saw through, keeping the order of the others.
-void dropSeenThrough(const RawScanBins& free_space, MapCrop& crop) {
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < crop.points_sensor.size(); ++k) {
-    if (free_space.seenThrough(crop.points_sensor[k])) continue;
-    crop.points_sensor[kept] = crop.points_sensor[k];
-    if (k < crop.labels.size()) crop.labels[kept] = crop.labels[k];
-    if (k < crop.indices.size()) crop.indices[kept] = crop.indices[k];
-    ++kept;
-  }
-  crop.points_sensor.resize(kept);
-  crop.labels.resize(std::min(crop.labels.size(), kept));
-  crop.indices.resize(std::min(crop.indices.size(), kept));
-}
-
 }  // namespace
 
 DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_lidar,
@@ -51,7 +36,8 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
     throw std::invalid_argument("densifyFrame: one intensity and label per raw point expected");
 
   std::optional<RawScanBins> free_space;
-  if (config.seen_through.enabled) free_space.emplace(raw_points, config.seen_through);
+  if (config.seen_through.enabled)
+    free_space.emplace(raw_points, config.seen_through, config.culling);
   std::vector<Eigen::Vector3f> object_points;
   std::vector<uint16_t> object_labels;
   const double r2 = config.max_range_m * config.max_range_m;
@@ -70,11 +56,12 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
   occluders.reserve(n_raw + object_points.size());
   occluders.insert(occluders.end(), raw_points.begin(), raw_points.end());
   occluders.insert(occluders.end(), object_points.begin(), object_points.end());
-  CulledCrop culled =
+  const RawScanBins* seen = free_space ? &*free_space : nullptr;
+  const CulledCrop culled =
       config.skip_hidden_blocks
-          ? map.gatherVisible(T_world_lidar, config.max_range_m, occluders, config.culling)
-          : cullCrop(map.gather(T_world_lidar, config.max_range_m), occluders, config.culling);
-  if (free_space) dropSeenThrough(*free_space, culled.map);
+          ? map.gatherVisible(T_world_lidar, config.max_range_m, occluders, config.culling, seen)
+          : cullCrop(map.gather(T_world_lidar, config.max_range_m), occluders, config.culling,
+                     seen);
 
   DenseFrame out;
   const std::size_t kept =

@@ -83,10 +83,11 @@ class RangeGrid {
 
 CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
                                          const std::vector<Eigen::Vector3f>& occluders_sensor,
-                                         const CullingConfig& culling) const {
+                                         const CullingConfig& culling,
+                                         const RawScanBins* free_space) const {
   const double alpha = culling.rule == CullingRule::adaptive ? culling.alpha : 0.0;
   if (culling.rule == CullingRule::none || !(alpha < 1.0))
-    return cullCrop(gather(T_world_lidar, max_range_m), occluders_sensor, culling);
+    return cullCrop(gather(T_world_lidar, max_range_m), occluders_sensor, culling, free_space);
   visibleMask({}, culling);  // the same configuration errors as the culling itself
   CulledCrop out;
   const detail::BinGrid grid(culling);
@@ -158,7 +159,8 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
     for (uint32_t o = first; o < taken_index.size() && taken_index[o] >= blocks_[block].begin &&
                              taken_index[o] < blockEnd(block);
          ++o) {
-      if (!visible(n_occluders + o)) continue;
+      const std::size_t j = n_occluders + o;
+      if (!visible(j) || (free_space && free_space->seenThroughInBin(bin[j], range[j]))) continue;
       out.map.points_sensor.push_back(toSensor(taken_index[o]));
       out.map.labels.push_back(labels_[taken_index[o]]);
       out.map.indices.push_back(original_[taken_index[o]]);
@@ -168,7 +170,7 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
 }
 
 CulledCrop cullCrop(MapCrop crop, const std::vector<Eigen::Vector3f>& occluders_sensor,
-                    const CullingConfig& culling) {
+                    const CullingConfig& culling, const RawScanBins* free_space) {
   std::vector<Eigen::Vector3f> all;
   all.reserve(occluders_sensor.size() + crop.points_sensor.size());
   all.insert(all.end(), occluders_sensor.begin(), occluders_sensor.end());
@@ -178,7 +180,7 @@ CulledCrop cullCrop(MapCrop crop, const std::vector<Eigen::Vector3f>& occluders_
   const std::size_t n = occluders_sensor.size();
   out.occluder_visible.assign(mask.begin(), mask.begin() + static_cast<std::ptrdiff_t>(n));
   for (std::size_t k = 0; k < crop.points_sensor.size(); ++k) {
-    if (!mask[n + k]) continue;
+    if (!mask[n + k] || (free_space && free_space->seenThrough(crop.points_sensor[k]))) continue;
     out.map.points_sensor.push_back(crop.points_sensor[k]);
     out.map.labels.push_back(crop.labels[k]);
     out.map.indices.push_back(crop.indices[k]);

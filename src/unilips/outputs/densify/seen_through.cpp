@@ -1,45 +1,64 @@
 #include "unilips/outputs/densify/seen_through.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "unilips/outputs/densify/spherical_bins.hpp"
-
 namespace unilips::densify {
 namespace {
 
-detail::BinGrid gridOf(const SeenThroughConfig& c) {
+const CullingConfig& validated(const SeenThroughConfig& c, const CullingConfig& culling) {
   auto bad_bin = [](double deg) { return !(deg > 0.0 && deg <= 360.0); };
-  if (bad_bin(c.azimuth_bin_deg) || bad_bin(c.elevation_bin_deg))
+  if (bad_bin(c.azimuth_bin_deg) || bad_bin(c.elevation_bin_deg) ||
+      bad_bin(culling.azimuth_bin_deg) || bad_bin(culling.elevation_bin_deg))
     throw std::invalid_argument("RawScanBins: bin sizes must lie in (0, 360] deg");
   if (!(c.base_m >= 0.0) || !(c.alpha >= 0.0) || !(c.min_range_m >= 0.0))
     throw std::invalid_argument("RawScanBins: thresholds must be >= 0");
-  CullingConfig bins;
-  bins.azimuth_bin_deg = c.azimuth_bin_deg;
-  bins.elevation_bin_deg = c.elevation_bin_deg;
-  return detail::BinGrid(bins);
+  return culling;
+}
+
+// Culling bin k (of `size` over `span` rad) -> the free-space bin of `step` rad holding its
+// centre; `count` free-space bins in all.
+std::vector<uint32_t> coarser(int size, double fine_step, double step, uint32_t& count) {
+  count = static_cast<uint32_t>(std::ceil(fine_step * size / step - 1e-9));
+  std::vector<uint32_t> out(static_cast<std::size_t>(size));
+  for (int k = 0; k < size; ++k)
+    out[static_cast<std::size_t>(k)] =
+        std::min(count - 1, static_cast<uint32_t>((k + 0.5) * fine_step / step));
+  return out;
 }
 
 }  // namespace
 
-RawScanBins::RawScanBins(const std::vector<Eigen::Vector3f>& raw, const SeenThroughConfig& c)
-    : config_(c), grid_(gridOf(c)) {
-  nearest_m_.assign(grid_.size(), std::numeric_limits<float>::infinity());
+RawScanBins::RawScanBins(const std::vector<Eigen::Vector3f>& raw, const SeenThroughConfig& c,
+                         const CullingConfig& culling)
+    : config_(c), culling_grid_(validated(c, culling)) {
+  constexpr double kDeg = detail::kPiD / 180.0;
+  uint32_t rows = 0;
+  col_of_ =
+      coarser(culling_grid_.cols, culling.azimuth_bin_deg * kDeg, c.azimuth_bin_deg * kDeg, cols_);
+  row_of_ = coarser(culling_grid_.rows, culling.elevation_bin_deg * kDeg,
+                    c.elevation_bin_deg * kDeg, rows);
+  nearest_m_.assign(static_cast<std::size_t>(rows) * cols_, std::numeric_limits<float>::infinity());
   const auto min_range = static_cast<float>(c.min_range_m);
+  const auto cols = static_cast<uint32_t>(culling_grid_.cols);
   for (const Eigen::Vector3f& p : raw) {
     const float r = p.norm();
     if (!(r >= min_range) || !std::isfinite(r)) continue;
-    float& nearest = nearest_m_[grid_.binOf(p)];
+    const uint32_t b = culling_grid_.binOf(p);
+    float& nearest =
+        nearest_m_[static_cast<std::size_t>(row_of_[b / cols]) * cols_ + col_of_[b % cols]];
     nearest = std::min(nearest, r);
   }
 }
 
-bool RawScanBins::seenThrough(const Eigen::Vector3f& p) const {
-  const float r = p.norm();
+bool RawScanBins::seenThroughInBin(uint32_t culling_bin, float r) const {
   if (!std::isfinite(r) || !(r > 0.f)) return false;
+  const auto cols = static_cast<uint32_t>(culling_grid_.cols);
+  const float nearest = nearest_m_[static_cast<std::size_t>(row_of_[culling_bin / cols]) * cols_ +
+                                   col_of_[culling_bin % cols]];
   const float beyond = r + static_cast<float>(config_.base_m + config_.alpha * r);
-  const float nearest = nearest_m_[grid_.binOf(p)];
   return std::isfinite(nearest) && nearest > beyond;  // an empty bin gives no evidence
 }
 

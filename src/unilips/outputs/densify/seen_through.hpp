@@ -7,9 +7,13 @@
 // catch these: it keeps what is nearest in a bin, and a point in free space is nearer than the
 // return behind it.
 //
-// Directions are spherical bins (BinGrid of the culling) sized to about one beam of the scan in
-// each axis, so a bin holds about one return; a bin without returns gives no evidence.
+// Directions are spherical bins sized to about one beam of the scan in each axis, so a bin holds
+// about one return; a bin without returns gives no evidence. They are unions of the occlusion
+// culling's bins (each culling bin belongs to the free-space bin holding its centre), so the
+// culling's last pass can apply the test from the bin and range it already has.
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "unilips/outputs/densify/spherical_bins.hpp"
@@ -29,16 +33,25 @@ struct SeenThroughConfig {
 
 class RawScanBins {
  public:
-  // raw_sensor: the scan in its sensor frame. Throws std::invalid_argument on a bin size outside
-  // (0, 360] deg or a negative threshold.
-  RawScanBins(const std::vector<Eigen::Vector3f>& raw_sensor, const SeenThroughConfig& config);
+  // raw_sensor: the scan in its sensor frame; culling: the bins of the culling this test goes
+  // with. Throws std::invalid_argument on a bin size outside (0, 360] deg or a negative
+  // threshold.
+  RawScanBins(const std::vector<Eigen::Vector3f>& raw_sensor, const SeenThroughConfig& config,
+              const CullingConfig& culling = {});
   // True when the scan saw through p (sensor frame) by the rule above.
-  bool seenThrough(const Eigen::Vector3f& p_sensor) const;
+  bool seenThrough(const Eigen::Vector3f& p_sensor) const {
+    return seenThroughInBin(culling_grid_.binOf(p_sensor), p_sensor.norm());
+  }
+  // The same for a point already binned by the culling (detail::BinGrid of `culling`), at
+  // range_m from the sensor.
+  bool seenThroughInBin(uint32_t culling_bin, float range_m) const;
 
  private:
   SeenThroughConfig config_;
-  detail::BinGrid grid_;
-  std::vector<float> nearest_m_;  // per bin, +inf when empty
+  detail::BinGrid culling_grid_;
+  std::vector<uint32_t> row_of_, col_of_;  // culling row / column -> free-space row / column
+  uint32_t cols_ = 0;                      // free-space columns
+  std::vector<float> nearest_m_;           // per free-space bin, +inf when empty
 };
 
 }  // namespace unilips::densify

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "unilips/outputs/densify/occlusion_culling.hpp"
+#include "unilips/outputs/densify/seen_through.hpp"
 
 namespace unilips::densify {
 
@@ -25,9 +26,11 @@ struct CulledCrop {
   std::vector<uint8_t> occluder_visible;  // one per occluder: 1 = visible
 };
 
-// The reference: visibleMask over the occluders followed by the crop, split back.
+// The reference: visibleMask over the occluders followed by the crop, split back; with
+// free_space, the visible map points it says were seen through are dropped as well (built with
+// the same `culling`).
 CulledCrop cullCrop(MapCrop crop, const std::vector<Eigen::Vector3f>& occluders_sensor,
-                    const CullingConfig& culling);
+                    const CullingConfig& culling, const RawScanBins* free_space = nullptr);
 
 class StaticMapTiles {
  public:
@@ -49,9 +52,11 @@ class StaticMapTiles {
   // its bounding sphere meets, against the r_min of the occluders and the blocks taken so far,
   // is skipped without looking at its points: the rule would cull all of them (the final r_min
   // is at most the one seen then), and they cannot lower an r_min.
+  // free_space as in cullCrop, tested from the bin and range the culling computed.
   CulledCrop gatherVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
                            const std::vector<Eigen::Vector3f>& occluders_sensor,
-                           const CullingConfig& culling) const;
+                           const CullingConfig& culling,
+                           const RawScanBins* free_space = nullptr) const;
 
   std::size_t size() const { return points_.size(); }
   std::size_t tileCount() const { return tile_keys_.size(); }

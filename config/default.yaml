@@ -141,7 +141,7 @@ densify:                  # dense scans and depth maps (§3.4; src/unilips/outpu
   max_range_m: 250        # map points farther from the sensor are not used, m
   skip_hidden_blocks: true  # skip 2 m map blocks hidden whole behind nearer points (same output, faster)
   seen_through: true      # ours: drop map / object points the raw scan's beams passed through
-  seen_through_azimuth_deg: 0.2    # its bins: about one beam of an hdl64 each way, deg
+  seen_through_azimuth_deg: 0.2    # its bins (unions of culling bins): about one hdl64 beam, deg
   seen_through_elevation_deg: 0.4
   seen_through_base_m: 1.0         # seen through: nearest return in the bin beyond r + base + alpha r
   seen_through_alpha: 0.05

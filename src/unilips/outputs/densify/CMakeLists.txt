@@ -4,4 +4,4 @@ unilips_module(densify
   SOURCES occlusion_culling.cpp static_map_tiles.cpp hidden_blocks.cpp dense_frame.cpp depth_map.cpp
           seen_through.cpp
   DEPS unilips::core opencv::core
-  PRIVATE_DEPS TBB::tbb)
+  PRIVATE_DEPS TBB::tbb opencv::imgproc)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace unilips::densify {
@@ -32,32 +33,17 @@ namespace unilips::densify {
 
 namespace {
 
-// Separable min (or max) filter over a (2h+1)^2 window; empty pixels (<= 0) take no part and a
+// Min (or max) filter over a (2h+1)^2 window (OpenCV's erosion / dilation, separable for a
+// rectangle; outside the image counts as no value); empty pixels (<= 0, NaN) take no part and a
 // window without values gives +infinity (min) or 0 (max).
-cv::Mat windowExtreme(const cv::Mat& depth, int h, bool take_min) {
-  const int rows = depth.rows, cols = depth.cols;
-  const float none = take_min ? std::numeric_limits<float>::infinity() : 0.f;
-  const auto better = [take_min](float a, float b) { return take_min ? a < b : a > b; };
-  cv::Mat row_pass(rows, cols, CV_32FC1), out(rows, cols, CV_32FC1);
-  for (int v = 0; v < rows; ++v) {
-    const float* d = depth.ptr<float>(v);
-    float* o = row_pass.ptr<float>(v);
-    for (int u = 0; u < cols; ++u) {
-      float m = none;
-      for (int k = std::max(0, u - h); k <= std::min(cols - 1, u + h); ++k)
-        if (d[k] > 0 && better(d[k], m)) m = d[k];
-      o[u] = m;
-    }
-  }
-  for (int v = 0; v < rows; ++v) {
-    float* o = out.ptr<float>(v);
-    for (int u = 0; u < cols; ++u) o[u] = none;
-    for (int k = std::max(0, v - h); k <= std::min(rows - 1, v + h); ++k) {
-      const float* r = row_pass.ptr<float>(k);
-      for (int u = 0; u < cols; ++u)
-        if (better(r[u], o[u])) o[u] = r[u];
-    }
-  }
+cv::Mat windowExtreme(const cv::Mat& depth, const cv::Mat& empty, int h, bool take_min) {
+  cv::Mat values = depth.clone(), out;
+  values.setTo(take_min ? std::numeric_limits<float>::infinity() : 0.f, empty);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * h + 1, 2 * h + 1));
+  if (take_min)
+    cv::erode(values, out, kernel);
+  else
+    cv::dilate(values, out, kernel);
   return out;
 }
 
@@ -67,9 +53,13 @@ std::size_t cullDepthImage(cv::Mat& depth, int half_window_px, double base_m, do
                            int edge_half_px) {
   if (depth.type() != CV_32FC1) throw std::invalid_argument("cullDepthImage: needs CV_32FC1");
   if (depth.empty() || (half_window_px <= 0 && edge_half_px <= 0)) return 0;
+  cv::Mat empty;
+  cv::compare(depth, 0.0, empty, cv::CMP_GT);
+  cv::bitwise_not(empty, empty);  // NaN compares false: empty too
   const cv::Mat nearer =
-      half_window_px > 0 ? windowExtreme(depth, half_window_px, true) : cv::Mat();
-  const cv::Mat farther = edge_half_px > 0 ? windowExtreme(depth, edge_half_px, false) : cv::Mat();
+      half_window_px > 0 ? windowExtreme(depth, empty, half_window_px, true) : cv::Mat();
+  const cv::Mat farther =
+      edge_half_px > 0 ? windowExtreme(depth, empty, edge_half_px, false) : cv::Mat();
   std::size_t cleared = 0;
   for (int v = 0; v < depth.rows; ++v) {
     float* d = depth.ptr<float>(v);

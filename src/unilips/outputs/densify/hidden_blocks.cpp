@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "unilips/outputs/densify/seen_through.hpp"
 #include "unilips/outputs/densify/spherical_bins.hpp"
 #include "unilips/outputs/densify/static_map_tiles.hpp"
 

@@ -12,7 +12,6 @@
 // culling's bins (each culling bin belongs to the free-space bin holding its centre), so the
 // culling's last pass can apply the test from the bin and range it already has.
 #include <Eigen/Core>
-#include <cmath>
 #include <cstdint>
 #include <vector>
 

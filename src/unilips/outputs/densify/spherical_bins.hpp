@@ -1,7 +1,7 @@
 #pragma once
 // The spherical bins of the occlusion culling (internal to the densify module): one definition
-// for the culling itself and for the map gather that skips blocks already hidden, so both put a
-// point in the same bin with the same range.
+// for the culling itself, the map gather that skips blocks already hidden and the free-space
+// test (RawScanBins keeps one), so all put a point in the same bin with the same range.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>

@@ -8,9 +8,10 @@
 #include <vector>
 
 #include "unilips/outputs/densify/occlusion_culling.hpp"
-#include "unilips/outputs/densify/seen_through.hpp"
 
 namespace unilips::densify {
+
+class RawScanBins;  // seen_through.hpp
 
 // Map points cropped around one pose, in the sensor frame.
 struct MapCrop {

@@ -15,6 +15,7 @@ namespace {
 
 using unilips::densify::DenseFrame;
 using unilips::densify::DenseFrameConfig;
+using unilips::densify::DenseFrameWorkspace;
 using unilips::densify::densifyFrame;
 using unilips::densify::MapCrop;
 using unilips::densify::PlacedObject;
@@ -176,6 +177,49 @@ TEST(DenseFrame, KeepsRawCullsWhatIsBehindAndPlacesObjectsByTheirPose) {
   EXPECT_EQ(map15, 200u);
   EXPECT_EQ(map30, 400u);
   EXPECT_EQ(object, 200u);
+}
+
+// One workspace and one output reused over frames of different sizes and settings give every
+// frame exactly as a fresh call does: nothing of the frame before is left over.
+TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
+  const Scene s = scene();
+  const Eigen::Isometry3d T = pose(1000.3, -520.7, 12.1, 0.65, 0.02);
+  std::vector<Eigen::Vector3f> map_world;
+  for (const Eigen::Vector3f& p : s.map_sensor)
+    map_world.push_back((T * p.cast<double>()).cast<float>());
+  const StaticMapTiles map(map_world, s.map_labels);
+  DenseFrameConfig culled, none, every_block;
+  none.culling.rule = unilips::densify::CullingRule::none;
+  every_block.skip_hidden_blocks = false;
+  const std::vector<Eigen::Vector3f> few(s.raw.begin(), s.raw.begin() + 50);
+  const std::vector<float> no_intensity;
+  const std::vector<uint16_t> no_labels;
+  struct Case {
+    const std::vector<Eigen::Vector3f>& raw;
+    const std::vector<float>& intensity;
+    const std::vector<uint16_t>& labels;
+    std::vector<PlacedObject> objects;
+    const DenseFrameConfig& config;
+  };
+  const Case cases[] = {{s.raw, s.raw_intensity, s.raw_labels, {s.object}, culled},
+                        {few, no_intensity, no_labels, {}, none},
+                        {s.raw, s.raw_intensity, s.raw_labels, {s.object}, every_block},
+                        {few, no_intensity, no_labels, {s.object}, culled}};
+  DenseFrameWorkspace work;
+  DenseFrame out;
+  std::vector<std::size_t> sizes;
+  for (const Case& c : cases) {
+    densifyFrame(map, T, c.raw, c.intensity, c.labels, c.objects, c.config, work, out);
+    const DenseFrame fresh =
+        densifyFrame(map, T, c.raw, c.intensity, c.labels, c.objects, c.config);
+    EXPECT_EQ(out.points, fresh.points);
+    EXPECT_EQ(out.intensity, fresh.intensity);
+    EXPECT_EQ(out.labels, fresh.labels);
+    EXPECT_EQ(out.source, fresh.source);
+    sizes.push_back(out.points.size());
+  }
+  EXPECT_GT(sizes[1], sizes[0]);  // the buffers grow, then shrink: 1000, 1050, 1000, 850 points
+  EXPECT_LT(sizes[3], sizes[2]);
 }
 
 TEST(DenseFrame, WithoutCullingEverythingInRangeIsKept) {

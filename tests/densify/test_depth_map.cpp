@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -86,6 +88,45 @@ TEST(DepthMap, PointsBehindTheCameraOrOutsideTheImageAreIgnored) {
   Camera unsized = c;
   unsized.width = 0;
   EXPECT_THROW(projectDepth(pts, unsized), std::invalid_argument);
+}
+
+// The documented projection computed plainly in double precision, one point at a time.
+cv::Mat plainDepth(const std::vector<Eigen::Vector3f>& points, const Camera& c, double min_depth) {
+  cv::Mat d = cv::Mat::zeros(c.height, c.width, CV_32F);
+  for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector3d h = c.P * (c.T_cam_lidar * p.cast<double>()).homogeneous();
+    if (!(h.z() > min_depth) || !std::isfinite(h.z())) continue;
+    const double u = h.x() / h.z(), v = h.y() / h.z();
+    if (!(u >= 0 && v >= 0 && u < c.width && v < c.height)) continue;
+    float& px = d.at<float>(static_cast<int>(v), static_cast<int>(u));
+    if (px == 0.f || static_cast<float>(h.z()) < px) px = static_cast<float>(h.z());
+  }
+  return d;
+}
+
+// The fast projection (a float pre-test before the double one) keeps exactly the points the
+// plain projection keeps: points within a thousandth of a pixel of the image border, within
+// 0.1 mm of min_depth_m, far and near, behind the camera, with P(2,3) set.
+TEST(DepthMap, EqualsThePlainDoubleProjectionAtTheBordersAndNearMinDepth) {
+  const Camera c = camera(0.005);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<Eigen::Vector3f> pts;
+  const double edges_u[] = {0.0, 64.0}, edges_v[] = {0.0, 48.0};
+  for (int k = 0; k < 20000; ++k) {
+    const double Z = k % 7 == 0   ? 0.1 + (uniform(rng) - 0.5) * 2e-4  // around min_depth
+                     : k % 5 == 0 ? -5.0 * uniform(rng)                // behind
+                                  : 0.2 + 240.0 * uniform(rng) * uniform(rng);
+    double u = -4.0 + 72.0 * uniform(rng), v = -4.0 + 56.0 * uniform(rng);
+    if (k % 3 == 0) u = edges_u[k % 2] + (uniform(rng) - 0.5) * 2e-3;
+    if (k % 4 == 0) v = edges_v[k % 2] + (uniform(rng) - 0.5) * 2e-3;
+    pts.push_back(fromCamera(c, (u - 32.0) * Z / 50.0, (v - 24.0) * Z / 50.0, Z));
+  }
+  for (const double min_depth : {0.1, 0.0, 3.0}) {
+    const cv::Mat got = projectDepth(pts, c, min_depth), want = plainDepth(pts, c, min_depth);
+    EXPECT_GT(cv::countNonZero(want), 1000) << min_depth;
+    EXPECT_EQ(cv::countNonZero(got != want), 0) << min_depth;
+  }
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 #include "unilips/core/se3.hpp"
 #include "unilips/io/image_png.hpp"
@@ -87,11 +89,11 @@ std::vector<densify::PlacedObject> placedObjects(const std::vector<boxes::Track>
 
 // The dense points the camera can see: the occlusion culling again, about the camera centre
 // (the dense frame was culled about the LiDAR; the camera looks from elsewhere, and a z-buffer
-// alone lets background points through the gaps between foreground points).
+// alone lets background points through the gaps between foreground points). Only called with
+// config.cull_per_camera.
 std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& points_lidar,
                                          const core::Camera& camera,
                                          const DensifyStageConfig& config) {
-  if (!config.cull_per_camera) return points_lidar;
   // Only the points in the image (a 10 % margin) can reach the depth map or hide one that does.
   const Eigen::Isometry3f T = camera.T_cam_lidar.cast<float>();
   const Eigen::Matrix<float, 3, 4> P = camera.P.cast<float>();
@@ -122,6 +124,34 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
 
 // The dense frame's point counts by range and per camera the dense and raw depth maps (and the
 // truth, when present).
+// A frame's working memory, taken from a pool for the frame's task and given back after it:
+// the buffers (tens of MB) are reused from frame to frame instead of faulted in afresh. A pool,
+// not thread-local storage: a thread waiting inside a frame's nested parallel loop may run
+// another frame.
+struct FrameBuffers {
+  densify::DenseFrameWorkspace work;
+  densify::DenseFrame frame;
+};
+
+class BufferPool {
+ public:
+  std::unique_ptr<FrameBuffers> take() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return std::make_unique<FrameBuffers>();
+    std::unique_ptr<FrameBuffers> b = std::move(free_.back());
+    free_.pop_back();
+    return b;
+  }
+  void giveBack(std::unique_ptr<FrameBuffers> b) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(b));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<FrameBuffers>> free_;
+};
+
 struct FrameProducts {
   std::size_t dense_points = 0, raw_points = 0;
   eval::DensityAccumulator density;
@@ -159,18 +189,23 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
   eval::DepthEvaluator raw_eval(eval::DepthEvalConfig{config.bin_edges_m, {}});
   eval::DensityAccumulator density(config.bin_edges_m);
   const std::size_t n = scans.size();
+  BufferPool pool;
   const auto frame = [&](std::size_t i, FrameProducts& p) {
     // A frame the LiDAR branch skipped (empty or unreadable scan) has no raw points: its dense
-    // frame is the map and the tracked objects at its pose.
+    // frame is the map and the tracked objects at its pose. The input is read again only for
+    // the intensities, which only the dense scans carry.
     const auto scan = scans.scan(i);
-    const core::PointCloud raw = scan->empty() ? core::PointCloud{} : seq.scan(i);
+    const core::PointCloud raw =
+        scan->empty() || !config.write_scans ? core::PointCloud{} : seq.scan(i);
     const std::vector<float>& intensity =
         raw.intensity.size() == scan->size() ? raw.intensity : std::vector<float>{};
     const auto objects = config.tracked_objects
                              ? placedObjects(tracks, clouds, poses[i], static_cast<int>(i))
                              : std::vector<densify::PlacedObject>{};
-    densify::DenseFrame d = densify::densifyFrame(tiles, poses[i], *scan, intensity, labels.get(i),
-                                                  objects, config.frame);
+    std::unique_ptr<FrameBuffers> buffers = pool.take();
+    densify::DenseFrame& d = buffers->frame;
+    densify::densifyFrame(tiles, poses[i], *scan, intensity, labels.get(i), objects, config.frame,
+                          buffers->work, d);
     const std::string name = seq.frameName(i);
     if (config.write_scans) {
       core::PointCloud cloud;
@@ -182,7 +217,9 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
       core::Camera camera = cameras[c];  // as of the exposure: T_cam_lidar * T_exposure_scan
       if (config.compensate_ego_motion)
         camera.T_cam_lidar = camera.T_cam_lidar * exposureFromScan(seq, c, i, poses);
-      cv::Mat depth = densify::projectDepth(visibleFrom(d.points, camera, config), camera);
+      cv::Mat depth = config.cull_per_camera
+                          ? densify::projectDepth(visibleFrom(d.points, camera, config), camera)
+                          : densify::projectDepth(d.points, camera);
       densify::cullDepthImage(depth, config.depth_window_half_px, config.frame.culling.base_m,
                               config.frame.culling.alpha, config.depth_edge_half_px);
       io::writeDepthPng(out / "dense" / ("depth_" + camera.name) / (name + ".png"), depth);
@@ -196,6 +233,7 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     p.raw_points = scan->size();
     p.density = eval::DensityAccumulator(config.bin_edges_m);
     p.density.addPoints(d.points, *scan);
+    pool.giveBack(std::move(buffers));
   };
   // Frames in parallel batches; the scores are added in frame order (deterministic).
   constexpr std::size_t kBatch = 8;

@@ -30,6 +30,18 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
                         const std::vector<float>& raw_intensity,
                         const std::vector<uint16_t>& raw_labels,
                         const std::vector<PlacedObject>& objects, const DenseFrameConfig& config) {
+  DenseFrameWorkspace work;
+  DenseFrame out;
+  densifyFrame(map, T_world_lidar, raw_points, raw_intensity, raw_labels, objects, config, work,
+               out);
+  return out;
+}
+
+void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_lidar,
+                  const std::vector<Eigen::Vector3f>& raw_points,
+                  const std::vector<float>& raw_intensity, const std::vector<uint16_t>& raw_labels,
+                  const std::vector<PlacedObject>& objects, const DenseFrameConfig& config,
+                  DenseFrameWorkspace& work, DenseFrame& out) {
   const std::size_t n_raw = raw_points.size();
   if ((!raw_intensity.empty() && raw_intensity.size() != n_raw) ||
       (!raw_labels.empty() && raw_labels.size() != n_raw))
@@ -38,8 +50,9 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
   std::optional<RawScanBins> free_space;
   if (config.seen_through.enabled)
     free_space.emplace(raw_points, config.seen_through, config.culling);
-  std::vector<Eigen::Vector3f> object_points;
-  std::vector<uint16_t> object_labels;
+  std::vector<Eigen::Vector3f>& object_points = work.object_points;
+  std::vector<uint16_t>& object_labels = work.object_labels;
+  object_points.clear(), object_labels.clear();
   const double r2 = config.max_range_m * config.max_range_m;
   for (const PlacedObject& o : objects) {
     for (const Eigen::Vector3f& p : o.points_object) {
@@ -52,22 +65,24 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
   }
   // Raw and object points occlude; every point takes part in r_min, and the mask of the raw
   // points is ignored (real returns are always kept).
-  std::vector<Eigen::Vector3f> occluders;
+  std::vector<Eigen::Vector3f>& occluders = work.occluders;
+  occluders.clear();
   occluders.reserve(n_raw + object_points.size());
   occluders.insert(occluders.end(), raw_points.begin(), raw_points.end());
   occluders.insert(occluders.end(), object_points.begin(), object_points.end());
   const RawScanBins* seen = free_space ? &*free_space : nullptr;
-  const CulledCrop culled =
-      config.skip_hidden_blocks
-          ? map.gatherVisible(T_world_lidar, config.max_range_m, occluders, config.culling, seen)
-          : cullCrop(map.gather(T_world_lidar, config.max_range_m), occluders, config.culling,
-                     seen);
+  CulledCrop& culled = work.culled;
+  if (config.skip_hidden_blocks)
+    map.gatherVisible(T_world_lidar, config.max_range_m, occluders, config.culling, seen, culled);
+  else
+    culled =
+        cullCrop(map.gather(T_world_lidar, config.max_range_m), occluders, config.culling, seen);
 
-  DenseFrame out;
   const std::size_t kept =
       n_raw + culled.map.points_sensor.size() +
       static_cast<std::size_t>(
           std::count(culled.occluder_visible.begin() + n_raw, culled.occluder_visible.end(), 1));
+  out.points.clear(), out.intensity.clear(), out.labels.clear(), out.source.clear();
   out.points.reserve(kept);
   out.intensity.reserve(kept);
   out.labels.reserve(kept);
@@ -90,7 +105,6 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
                     static_cast<uint8_t>(PointSource::map));
   appendVisible(object_points, object_labels, culled.occluder_visible, n_raw, PointSource::object,
                 out);
-  return out;
 }
 
 }  // namespace unilips::densify

@@ -57,4 +57,20 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
                         const std::vector<uint16_t>& raw_labels,
                         const std::vector<PlacedObject>& objects, const DenseFrameConfig& config);
 
+// Working memory of densifyFrame, kept by a caller that densifies frame after frame (one per
+// concurrent call): a frame's buffers run to tens of MB, and fresh ones cost more in page faults
+// than the culling itself.
+struct DenseFrameWorkspace {
+  std::vector<Eigen::Vector3f> object_points, occluders;
+  std::vector<uint16_t> object_labels;
+  CulledCrop culled;
+};
+
+// The same dense frame into `out` (its previous contents are replaced, its capacity reused).
+void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_lidar,
+                  const std::vector<Eigen::Vector3f>& raw_points,
+                  const std::vector<float>& raw_intensity, const std::vector<uint16_t>& raw_labels,
+                  const std::vector<PlacedObject>& objects, const DenseFrameConfig& config,
+                  DenseFrameWorkspace& work, DenseFrame& out);
+
 }  // namespace unilips::densify

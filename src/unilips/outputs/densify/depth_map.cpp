@@ -15,7 +15,20 @@ cv::Mat projectDepth(const std::vector<Eigen::Vector3f>& points, const core::Cam
   cv::Mat depth = cv::Mat::zeros(camera.height, camera.width, CV_32F);
   // LiDAR point -> (u w, v w, w) in one 3x4 matrix; w is the KITTI depth.
   const Eigen::Matrix<double, 3, 4> M = camera.P * camera.T_cam_lidar.matrix();
+  // A float pre-test rejects the points behind the camera or outside the image (most of a 360
+  // deg frame) before the double projection decides: its margins (0.01 m, 1 px) lie orders of
+  // magnitude above float rounding here, so it never rejects a point the double test keeps.
+  const Eigen::Matrix<float, 3, 4> M_f = M.cast<float>();
+  const auto min_depth_f = static_cast<float>(min_depth_m) - 0.01f;
+  const auto width_f = static_cast<float>(camera.width) + 1.f,
+             height_f = static_cast<float>(camera.height) + 1.f;
   for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector3f h_f = M_f * p.homogeneous();
+    if (!(h_f.z() > min_depth_f)) continue;
+    if (h_f.z() > 0.05f) {
+      const float u_f = h_f.x() / h_f.z(), v_f = h_f.y() / h_f.z();
+      if (u_f < -1.f || v_f < -1.f || u_f > width_f || v_f > height_f) continue;
+    }
     const Eigen::Vector3d h = M * p.cast<double>().homogeneous();
     if (!(h.z() > min_depth_m) || !std::isfinite(h.z())) continue;
     const double u = h.x() / h.z(), v = h.y() / h.z();

@@ -86,11 +86,22 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
                                          const std::vector<Eigen::Vector3f>& occluders_sensor,
                                          const CullingConfig& culling,
                                          const RawScanBins* free_space) const {
-  const double alpha = culling.rule == CullingRule::adaptive ? culling.alpha : 0.0;
-  if (culling.rule == CullingRule::none || !(alpha < 1.0))
-    return cullCrop(gather(T_world_lidar, max_range_m), occluders_sensor, culling, free_space);
-  visibleMask({}, culling);  // the same configuration errors as the culling itself
   CulledCrop out;
+  gatherVisible(T_world_lidar, max_range_m, occluders_sensor, culling, free_space, out);
+  return out;
+}
+
+void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
+                                   const std::vector<Eigen::Vector3f>& occluders_sensor,
+                                   const CullingConfig& culling, const RawScanBins* free_space,
+                                   CulledCrop& out) const {
+  const double alpha = culling.rule == CullingRule::adaptive ? culling.alpha : 0.0;
+  if (culling.rule == CullingRule::none || !(alpha < 1.0)) {
+    out = cullCrop(gather(T_world_lidar, max_range_m), occluders_sensor, culling, free_space);
+    return;
+  }
+  visibleMask({}, culling);  // the same configuration errors as the culling itself
+  out.map.points_sensor.clear(), out.map.labels.clear(), out.map.indices.clear();
   const detail::BinGrid grid(culling);
   RangeGrid r_min(grid, culling);
   // Per point taken (occluders first): its bin, range and, for map points, sorted index (the
@@ -112,7 +123,8 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
     uint32_t block;
     Eigen::Vector3d centre_sensor;
   };
-  std::vector<Candidate> order;
+  thread_local std::vector<Candidate> order;  // kept like the per-point arrays above
+  order.clear();
   if (max_range_m >= 0.0)
     for (std::size_t tile : tilesInRange(t, max_range_m))
       for (uint32_t b = tile_block_[tile]; b < tile_block_[tile + 1]; ++b) {
@@ -131,7 +143,8 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
   const auto toSensor = [&](uint32_t k) {
     return (R_lidar_world * (points_[k].cast<double>() - t)).cast<float>().eval();
   };
-  std::vector<std::pair<uint32_t, uint32_t>> kept;  // (block, first of its points taken)
+  thread_local std::vector<std::pair<uint32_t, uint32_t>> kept;  // (block, first point taken)
+  kept.clear();
   for (const Candidate& c : order) {
     const Block& block = blocks_[c.block];
     const double nearest = std::max(0.0, c.nearest_m);
@@ -167,7 +180,6 @@ CulledCrop StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar,
       out.map.indices.push_back(original_[taken_index[o]]);
     }
   }
-  return out;
 }
 
 CulledCrop cullCrop(MapCrop crop, const std::vector<Eigen::Vector3f>& occluders_sensor,

@@ -58,6 +58,11 @@ class StaticMapTiles {
                            const std::vector<Eigen::Vector3f>& occluders_sensor,
                            const CullingConfig& culling,
                            const RawScanBins* free_space = nullptr) const;
+  // The same into `out` (previous contents replaced, capacity reused).
+  void gatherVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
+                     const std::vector<Eigen::Vector3f>& occluders_sensor,
+                     const CullingConfig& culling, const RawScanBins* free_space,
+                     CulledCrop& out) const;
 
   std::size_t size() const { return points_.size(); }
   std::size_t tileCount() const { return tile_keys_.size(); }

@@ -188,9 +188,11 @@ TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
   for (const Eigen::Vector3f& p : s.map_sensor)
     map_world.push_back((T * p.cast<double>()).cast<float>());
   const StaticMapTiles map(map_world, s.map_labels);
-  DenseFrameConfig culled, none, every_block;
+  DenseFrameConfig culled, none, every_block, coarse_free_space, no_free_space;
   none.culling.rule = unilips::densify::CullingRule::none;
   every_block.skip_hidden_blocks = false;
+  coarse_free_space.seen_through.azimuth_bin_deg = 2.0;
+  no_free_space.seen_through.enabled = false;
   const std::vector<Eigen::Vector3f> few(s.raw.begin(), s.raw.begin() + 50);
   const std::vector<float> no_intensity;
   const std::vector<uint16_t> no_labels;
@@ -204,7 +206,10 @@ TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
   const Case cases[] = {{s.raw, s.raw_intensity, s.raw_labels, {s.object}, culled},
                         {few, no_intensity, no_labels, {}, none},
                         {s.raw, s.raw_intensity, s.raw_labels, {s.object}, every_block},
-                        {few, no_intensity, no_labels, {s.object}, culled}};
+                        {few, no_intensity, no_labels, {s.object}, culled},
+                        {s.raw, s.raw_intensity, s.raw_labels, {s.object}, coarse_free_space},
+                        {s.raw, s.raw_intensity, s.raw_labels, {s.object}, no_free_space},
+                        {s.raw, s.raw_intensity, s.raw_labels, {s.object}, culled}};
   DenseFrameWorkspace work;
   DenseFrame out;
   std::vector<std::size_t> sizes;

@@ -23,6 +23,13 @@ void appendVisible(const std::vector<Eigen::Vector3f>& src, const std::vector<ui
   }
 }
 
+// Reserves room for n elements with a quarter to spare when it must grow: the frames of a drive
+// grow by a little, frame after frame, and an exact reservation would move the buffer each time.
+template <typename T>
+void reserveFor(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 4);
+}
+
 }  // namespace
 
 DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_lidar,
@@ -47,8 +54,12 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
       (!raw_labels.empty() && raw_labels.size() != n_raw))
     throw std::invalid_argument("densifyFrame: one intensity and label per raw point expected");
 
-  std::optional<RawScanBins> free_space;
-  if (config.seen_through.enabled)
+  std::optional<RawScanBins>& free_space = work.free_space;
+  if (!config.seen_through.enabled)
+    free_space.reset();
+  else if (free_space && free_space->builtWith(config.seen_through, config.culling))
+    free_space->reset(raw_points);
+  else
     free_space.emplace(raw_points, config.seen_through, config.culling);
   std::vector<Eigen::Vector3f>& object_points = work.object_points;
   std::vector<uint16_t>& object_labels = work.object_labels;
@@ -67,7 +78,7 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
   // points is ignored (real returns are always kept).
   std::vector<Eigen::Vector3f>& occluders = work.occluders;
   occluders.clear();
-  occluders.reserve(n_raw + object_points.size());
+  reserveFor(occluders, n_raw + object_points.size());
   occluders.insert(occluders.end(), raw_points.begin(), raw_points.end());
   occluders.insert(occluders.end(), object_points.begin(), object_points.end());
   const RawScanBins* seen = free_space ? &*free_space : nullptr;
@@ -83,10 +94,10 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
       static_cast<std::size_t>(
           std::count(culled.occluder_visible.begin() + n_raw, culled.occluder_visible.end(), 1));
   out.points.clear(), out.intensity.clear(), out.labels.clear(), out.source.clear();
-  out.points.reserve(kept);
-  out.intensity.reserve(kept);
-  out.labels.reserve(kept);
-  out.source.reserve(kept);
+  reserveFor(out.points, kept);
+  reserveFor(out.intensity, kept);
+  reserveFor(out.labels, kept);
+  reserveFor(out.source, kept);
   out.points.assign(raw_points.begin(), raw_points.end());
   if (raw_intensity.empty())
     out.intensity.assign(n_raw, 0.f);

@@ -5,6 +5,7 @@
 // by the Adaptive Spherical Occlusion Culling, plus the raw scan itself.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "unilips/outputs/densify/occlusion_culling.hpp"
@@ -64,6 +65,7 @@ struct DenseFrameWorkspace {
   std::vector<Eigen::Vector3f> object_points, occluders;
   std::vector<uint16_t> object_labels;
   CulledCrop culled;
+  std::optional<RawScanBins> free_space;
 };
 
 // The same dense frame into `out` (its previous contents are replaced, its capacity reused).

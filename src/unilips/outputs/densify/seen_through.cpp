@@ -33,15 +33,24 @@ std::vector<uint32_t> coarser(int size, double fine_step, double step, uint32_t&
 
 RawScanBins::RawScanBins(const std::vector<Eigen::Vector3f>& raw, const SeenThroughConfig& c,
                          const CullingConfig& culling)
-    : config_(c), culling_grid_(validated(c, culling)) {
+    : config_(c),
+      culling_azimuth_deg_(culling.azimuth_bin_deg),
+      culling_elevation_deg_(culling.elevation_bin_deg),
+      culling_grid_(validated(c, culling)),
+      inv_culling_cols_(1.0 / culling_grid_.cols) {
   constexpr double kDeg = detail::kPiD / 180.0;
   uint32_t rows = 0;
   col_of_ =
       coarser(culling_grid_.cols, culling.azimuth_bin_deg * kDeg, c.azimuth_bin_deg * kDeg, cols_);
   row_of_ = coarser(culling_grid_.rows, culling.elevation_bin_deg * kDeg,
                     c.elevation_bin_deg * kDeg, rows);
-  nearest_m_.assign(static_cast<std::size_t>(rows) * cols_, std::numeric_limits<float>::infinity());
-  const auto min_range = static_cast<float>(c.min_range_m);
+  nearest_m_.resize(static_cast<std::size_t>(rows) * cols_);
+  reset(raw);
+}
+
+void RawScanBins::reset(const std::vector<Eigen::Vector3f>& raw) {
+  std::fill(nearest_m_.begin(), nearest_m_.end(), std::numeric_limits<float>::infinity());
+  const auto min_range = static_cast<float>(config_.min_range_m);
   const auto cols = static_cast<uint32_t>(culling_grid_.cols);
   for (const Eigen::Vector3f& p : raw) {
     const float r = p.norm();
@@ -53,11 +62,20 @@ RawScanBins::RawScanBins(const std::vector<Eigen::Vector3f>& raw, const SeenThro
   }
 }
 
+bool RawScanBins::builtWith(const SeenThroughConfig& c, const CullingConfig& culling) const {
+  return c.enabled == config_.enabled && c.azimuth_bin_deg == config_.azimuth_bin_deg &&
+         c.elevation_bin_deg == config_.elevation_bin_deg && c.base_m == config_.base_m &&
+         c.alpha == config_.alpha && c.min_range_m == config_.min_range_m &&
+         culling.azimuth_bin_deg == culling_azimuth_deg_ &&
+         culling.elevation_bin_deg == culling_elevation_deg_;
+}
+
 bool RawScanBins::seenThroughInBin(uint32_t culling_bin, float r) const {
   if (!std::isfinite(r) || !(r > 0.f)) return false;
-  const auto cols = static_cast<uint32_t>(culling_grid_.cols);
-  const float nearest = nearest_m_[static_cast<std::size_t>(row_of_[culling_bin / cols]) * cols_ +
-                                   col_of_[culling_bin % cols]];
+  // (bin + 0.5) / cols lies at least 0.5 / cols from an integer, far above the rounding.
+  const auto row = static_cast<uint32_t>((culling_bin + 0.5) * inv_culling_cols_);
+  const uint32_t col = culling_bin - row * static_cast<uint32_t>(culling_grid_.cols);
+  const float nearest = nearest_m_[static_cast<std::size_t>(row_of_[row]) * cols_ + col_of_[col]];
   const float beyond = r + static_cast<float>(config_.base_m + config_.alpha * r);
   return std::isfinite(nearest) && nearest > beyond;  // an empty bin gives no evidence
 }

@@ -37,6 +37,10 @@ class RawScanBins {
   // threshold.
   RawScanBins(const std::vector<Eigen::Vector3f>& raw_sensor, const SeenThroughConfig& config,
               const CullingConfig& culling = {});
+  // The bins of another scan with the same configuration (the memory is reused).
+  void reset(const std::vector<Eigen::Vector3f>& raw_sensor);
+  // Whether these bins were built with this configuration (the culling's bin sizes included).
+  bool builtWith(const SeenThroughConfig& config, const CullingConfig& culling) const;
   // True when the scan saw through p (sensor frame) by the rule above.
   bool seenThrough(const Eigen::Vector3f& p_sensor) const {
     return seenThroughInBin(culling_grid_.binOf(p_sensor), p_sensor.norm());
@@ -47,7 +51,9 @@ class RawScanBins {
 
  private:
   SeenThroughConfig config_;
+  double culling_azimuth_deg_, culling_elevation_deg_;
   detail::BinGrid culling_grid_;
+  double inv_culling_cols_;                // 1 / culling columns: a bin's row without a division
   std::vector<uint32_t> row_of_, col_of_;  // culling row / column -> free-space row / column
   uint32_t cols_ = 0;                      // free-space columns
   std::vector<float> nearest_m_;           // per free-space bin, +inf when empty

@@ -175,6 +175,10 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
   const auto t0 = Clock::now();
   std::vector<Eigen::Vector3f> refined;
   std::vector<uint16_t> refined_labels;
+  const auto n_refined = static_cast<std::size_t>(
+      std::count_if(in_refined.begin(), in_refined.end(), [](uint8_t f) { return f != 0; }));
+  refined.reserve(n_refined);
+  refined_labels.reserve(n_refined);
   for (std::size_t m = 0; m < map_points.size(); ++m)
     if (in_refined[m]) {
       refined.push_back(map_points[m]);

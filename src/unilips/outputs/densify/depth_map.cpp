@@ -25,10 +25,9 @@ cv::Mat projectDepth(const std::vector<Eigen::Vector3f>& points, const core::Cam
   for (const Eigen::Vector3f& p : points) {
     const Eigen::Vector3f h_f = M_f * p.homogeneous();
     if (!(h_f.z() > min_depth_f)) continue;
-    if (h_f.z() > 0.05f) {
-      const float u_f = h_f.x() / h_f.z(), v_f = h_f.y() / h_f.z();
-      if (u_f < -1.f || v_f < -1.f || u_f > width_f || v_f > height_f) continue;
-    }
+    if (h_f.z() > 0.05f && (h_f.x() < -h_f.z() || h_f.y() < -h_f.z() ||
+                            h_f.x() > width_f * h_f.z() || h_f.y() > height_f * h_f.z()))
+      continue;  // u < -1, v < -1, u > width + 1 or v > height + 1
     const Eigen::Vector3d h = M * p.cast<double>().homogeneous();
     if (!(h.z() > min_depth_m) || !std::isfinite(h.z())) continue;
     const double u = h.x() / h.z(), v = h.y() / h.z();

@@ -104,13 +104,13 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   out.map.points_sensor.clear(), out.map.labels.clear(), out.map.indices.clear();
   const detail::BinGrid grid(culling);
   RangeGrid r_min(grid, culling);
-  // Per point taken (occluders first): its bin, range and, for map points, sorted index (the
-  // sensor-frame point is computed again for the visible ones: 12 bytes less per point). Kept
-  // by the calling thread across calls; nothing below waits on TBB, so no other call can run on
-  // this thread in the meantime and share them.
+  // Per point taken (occluders first): its bin, range and, for map points, sorted index and
+  // sensor-frame point. Kept by the calling thread across calls; nothing below waits on TBB, so
+  // no other call can run on this thread in the meantime and share them.
   thread_local std::vector<uint32_t> bin, taken_index;
   thread_local std::vector<float> range;
-  bin.clear(), range.clear(), taken_index.clear();
+  thread_local std::vector<Eigen::Vector3f> taken_point;
+  bin.clear(), range.clear(), taken_index.clear(), taken_point.clear();
   for (const Eigen::Vector3f& q : occluders_sensor) r_min.add(q, bin, range);
   const double base = cullingTolerance(culling, 0.0);
 
@@ -139,10 +139,6 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   // Nearest first: a block hidden in every bin it can reach (with a margin for rounding) is
   // culled whole by the rule -- its points lie farther than r_min + T(r) everywhere, and the
   // final r_min is at most the one seen here -- and cannot lower an r_min: it is skipped.
-  // The sensor-frame point of sorted map point k, as every reader of the crop computes it.
-  const auto toSensor = [&](uint32_t k) {
-    return (R_lidar_world * (points_[k].cast<double>() - t)).cast<float>().eval();
-  };
   thread_local std::vector<std::pair<uint32_t, uint32_t>> kept;  // (block, first point taken)
   kept.clear();
   for (const Candidate& c : order) {
@@ -151,11 +147,16 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
     const double limit = (1.0 - alpha) * nearest - base - 1e-3 * (1.0 + nearest);
     if (limit > 0 && r_min.allBelow(c.centre_sensor, block.radius_m, limit)) continue;
     kept.emplace_back(c.block, static_cast<uint32_t>(taken_index.size()));
+    // A block within range whole (1 mm to spare) needs no test per point.
+    const bool whole = c.centre_sensor.norm() + block.radius_m <= max_range_m - 1e-3;
     for (uint32_t k = block.begin; k < blockEnd(c.block); ++k) {
+      // The sensor-frame point as gather() computes it.
       const Eigen::Vector3d d = points_[k].cast<double>() - t;
-      if (!(d.squaredNorm() <= r2)) continue;
-      r_min.add(toSensor(k), bin, range);
+      if (!whole && !(d.squaredNorm() <= r2)) continue;
+      const Eigen::Vector3f q = (R_lidar_world * d).cast<float>();
+      r_min.add(q, bin, range);
       taken_index.push_back(k);
+      taken_point.push_back(q);
     }
   }
 
@@ -175,7 +176,7 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
          ++o) {
       const std::size_t j = n_occluders + o;
       if (!visible(j) || (free_space && free_space->seenThroughInBin(bin[j], range[j]))) continue;
-      out.map.points_sensor.push_back(toSensor(taken_index[o]));
+      out.map.points_sensor.push_back(taken_point[o]);
       out.map.labels.push_back(labels_[taken_index[o]]);
       out.map.indices.push_back(original_[taken_index[o]]);
     }

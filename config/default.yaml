@@ -84,6 +84,11 @@ fusion:                   # label accumulation, propagation and outputs (§3.3, 
   moving_min_neighbours: 2        # within this radius (paper: 2 within 1 m)
   drop_movable_max_observations: 2  # ours: movable-labelled map points seen by at most this
                                     # many scans leave M_refined (0 = off; DA +1.4 on the drive)
+  short_lived_max_observations: 1   # ours: an unlabelled map point seen by at most this many
+                                    # scans leaves M_refined (0 = off; DA +1.8 on the drive) ...
+  short_lived_radius_m: 0.5         # ... when every map point within this radius, m, ...
+  short_lived_max_span_s: 1.0       # ... was matched only within this window, s (a mover's trail)
+  short_lived_edge_margin_s: 1.0    # windows this near the log's first / last scan: not judged, s
 
 iwu:                      # Iterative Weighted Update f_IWU (§3.3; src/unilips/fusion/iwu.hpp)
   alpha: 0.7              # paper

@@ -194,13 +194,26 @@ void loadRunConfig(const std::filesystem::path& file, pipeline::RunConfig& c) {
        {"moving_min_neighbours",
         [&](const YAML::Node& n) { fu.moving.min_neighbours = n.as<int>(); }},
        {"drop_movable_max_observations",
-        [&](const YAML::Node& n) { fu.drop_movable_max_observations = n.as<std::size_t>(); }}});
+        [&](const YAML::Node& n) { fu.drop_movable_max_observations = n.as<std::size_t>(); }},
+       {"short_lived_max_observations",
+        [&](const YAML::Node& n) { fu.short_lived.max_observations = n.as<uint32_t>(); }},
+       {"short_lived_radius_m",
+        [&](const YAML::Node& n) { fu.short_lived.radius_m = n.as<double>(); }},
+       {"short_lived_max_span_s",
+        [&](const YAML::Node& n) { fu.short_lived.max_span_s = n.as<double>(); }},
+       {"short_lived_edge_margin_s",
+        [&](const YAML::Node& n) { fu.short_lived.edge_margin_s = n.as<double>(); }}});
   for (const double r :
        {fu.accumulation.max_correspondence_m, fu.propagation.radius_m,
         fu.semantics.correspondence_m, fu.moving.no_correspondence_m, fu.moving.neighbour_radius_m})
     if (!(r > 0)) throw io::InputError(file, "fusion: every radius must be > 0");
   if (fu.moving.min_neighbours < 0)
     throw io::InputError(file, "fusion.moving_min_neighbours must be >= 0");
+  if (!(fu.short_lived.radius_m > 0))
+    throw io::InputError(file, "fusion.short_lived_radius_m must be > 0");
+  if (!(fu.short_lived.max_span_s >= 0) || !(fu.short_lived.edge_margin_s >= 0))
+    throw io::InputError(
+        file, "fusion.short_lived_max_span_s and short_lived_edge_margin_s must be >= 0");
   auto& iwu = c.fusion.iwu;
   applySection(
       file, root, "iwu",

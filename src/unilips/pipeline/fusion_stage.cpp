@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "unilips/core/labels.hpp"
 #include "unilips/fusion/map_index.hpp"
+#include "unilips/fusion/short_lived.hpp"
 #include "unilips/pipeline/frame_file.hpp"
 #include "unilips/pipeline/timing.hpp"
 
@@ -112,6 +114,12 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   const double match_s = secondsSince(t0);
 
   double iwu_s = match_s;
+  // When each map point was matched within the IWU's radius, for the short-lived rule below.
+  const bool judge_short_lived =
+      config.short_lived.max_observations > 0 && map.observations.size() == map.points.size();
+  std::optional<fusion::ObservationWindow> short_lived;
+  if (judge_short_lived) short_lived.emplace(map.points.size());
+  const auto in_radius_m = static_cast<float>(config.iwu.correspondence_m);
   {  // the per-map-point counts and the IWU state are freed before Algorithm 1 and the outputs
     // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
     t0 = Clock::now();
@@ -128,7 +136,9 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
     for (std::size_t i = 0; i < n; ++i) {
       if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
-      iwu.addScan(*scans.scan(i), poses[i], matches.get(i));
+      const fusion::ScanMatches scan_matches = matches.get(i);
+      iwu.addScan(*scans.scan(i), poses[i], scan_matches);
+      if (short_lived) short_lived->addScan(static_cast<uint32_t>(i), scan_matches, in_radius_m);
     }
     if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
     r.static_probability = iwu.probability();
@@ -150,6 +160,14 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   } else {  // a map without counts (built elsewhere): each point counts as seen by none
     fusion::dropShortLivedMovable(r.map_labels, std::vector<uint32_t>(map.points.size(), 0),
                                   config.drop_movable_max_observations, r.in_refined);
+  }
+  if (short_lived) {  // ours: unlabelled trails, observed only for a moment
+    std::vector<double> scan_times_s(n);
+    for (std::size_t i = 0; i < n; ++i) scan_times_s[i] = seq.frameTime(i);
+    r.dropped_short_lived = fusion::dropShortLivedUnlabelled(
+        map.points, index, r.map_labels, map.observations, *short_lived, scan_times_s,
+        config.short_lived, r.in_refined);
+    short_lived.reset();
   }
   r.refined_points =
       static_cast<std::size_t>(std::count(r.in_refined.begin(), r.in_refined.end(), 1));

@@ -20,6 +20,7 @@
 #include "unilips/fusion/accumulation.hpp"
 #include "unilips/fusion/iwu.hpp"
 #include "unilips/fusion/propagation.hpp"
+#include "unilips/fusion/short_lived.hpp"
 #include "unilips/io/sequence.hpp"
 #include "unilips/mapping/static_map.hpp"
 #include "unilips/outputs/moving_objects.hpp"
@@ -37,6 +38,9 @@ struct FusionStageConfig {
   // (fusion::dropShortLivedMovable; 0 = off). 100-frame drive: DA 91.94 -> 93.30, SA 99.87 ->
   // 99.79, parked kept 99.75 %, MOS IoU 88.14 -> 88.90.
   std::size_t drop_movable_max_observations = 2;
+  // Ours: unlabelled map points whose neighbourhood was observed only for a moment leave
+  // M_refined (fusion::dropShortLivedUnlabelled; max_observations 0 = off).
+  fusion::ShortLivedConfig short_lived;
   fusion::AccumulationConfig accumulation;
   fusion::PropagationConfig propagation;
   fusion::IwuConfig iwu;
@@ -58,6 +62,7 @@ struct FusionStageResult {
   eval::MapScores map_scores;  // M_refined
   double parked_kept_pct = 0;
   std::size_t refined_points = 0;
+  std::size_t dropped_short_lived = 0;                                 // by the short-lived rule
   double accumulate_s = 0, propagate_s = 0, iwu_s = 0, outputs_s = 0;  // wall time
 };
 

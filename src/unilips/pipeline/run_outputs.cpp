@@ -110,9 +110,9 @@ std::string densifyLogLines(const DensifyStageResult& d) {
 std::string fusionLogLines(const FusionStageResult& f) {
   return fmt::format(
       "fusion {:.2f} s (accumulation {:.2f}, propagation {:.2f}, IWU {:.2f}, "
-      "outputs {:.2f}): M_refined keeps {} map points\n",
+      "outputs {:.2f}): M_refined keeps {} map points ({} left out as short-lived trails)\n",
       f.accumulate_s + f.propagate_s + f.iwu_s + f.outputs_s, f.accumulate_s, f.propagate_s,
-      f.iwu_s, f.outputs_s, f.refined_points);
+      f.iwu_s, f.outputs_s, f.refined_points, f.dropped_short_lived);
 }
 
 std::string imageLogLines(const ImageStageResult& r) {

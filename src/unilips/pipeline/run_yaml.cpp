@@ -19,7 +19,9 @@ std::string fusionYaml(const RunConfig& c) {
       "fusion:\n  accumulate: {}\n  propagate: {}\n  accumulation_radius_m: {}\n"
       "  propagation_radius_m: {}\n  semantics_correspondence_m: {}\n"
       "  moving_no_correspondence_m: {}\n  moving_neighbour_radius_m: {}\n"
-      "  moving_min_neighbours: {}\n  drop_movable_max_observations: {}\niwu:\n  alpha: {}\n  "
+      "  moving_min_neighbours: {}\n  drop_movable_max_observations: {}\n"
+      "  short_lived_max_observations: {}\n  short_lived_radius_m: {}\n"
+      "  short_lived_max_span_s: {}\n  short_lived_edge_margin_s: {}\niwu:\n  alpha: {}\n  "
       "tau_s: {}\n  r_max_m: {}\n"
       "  correspondence_m: {}\n  initial_p: {}\n  c_unlabelled: {}\n"
       "  one_update_per_map_point_per_scan: {}\n  else_search_m: {}\n"
@@ -33,11 +35,13 @@ std::string fusionYaml(const RunConfig& c) {
       "  min_crop_px: {}\n  mask_downsample: {}\n  min_mask_pixels: {}\n  num_threads: {}\n",
       f.accumulate, f.propagate, f.accumulation.max_correspondence_m, f.propagation.radius_m,
       f.semantics.correspondence_m, f.moving.no_correspondence_m, f.moving.neighbour_radius_m,
-      f.moving.min_neighbours, f.drop_movable_max_observations, w.alpha, w.tau_s, w.r_max_m,
-      w.correspondence_m, w.initial_p, w.c_unlabelled, w.one_update_per_map_point_per_scan,
-      w.else_search_m, w.free_space_evidence, w.free_space.image.res_deg,
-      w.free_space.image.neighbourhood_px, w.free_space.margin_m, w.free_space.margin_per_m,
-      w.free_space.max_range_m, w.free_space.along_rays ? "rays" : "image", w.free_space.rays.rho_m,
+      f.moving.min_neighbours, f.drop_movable_max_observations, f.short_lived.max_observations,
+      f.short_lived.radius_m, f.short_lived.max_span_s, f.short_lived.edge_margin_s, w.alpha,
+      w.tau_s, w.r_max_m, w.correspondence_m, w.initial_p, w.c_unlabelled,
+      w.one_update_per_map_point_per_scan, w.else_search_m, w.free_space_evidence,
+      w.free_space.image.res_deg, w.free_space.image.neighbourhood_px, w.free_space.margin_m,
+      w.free_space.margin_per_m, w.free_space.max_range_m,
+      w.free_space.along_rays ? "rays" : "image", w.free_space.rays.rho_m,
       w.free_space.rays.margin_m, e.mask_generator.string(),
       closed_set.empty() ? std::string(" []") : closed_set, e.captioner.string(),
       e.image_text_scorer.string(), e.text_embeddings.string(), e.pixel_scorer.string(),

@@ -286,6 +286,7 @@ void saveFusionState(const fs::path& path, const StageStamp& stamp, const Fusion
   w.pod(r.map_scores);
   w.pod(r.parked_kept_pct);
   w.pod(r.refined_points);
+  w.pod(r.dropped_short_lived);
   for (const double t : {r.accumulate_s, r.propagate_s, r.iwu_s, r.outputs_s}) w.pod(t);
   w.commit();
 }
@@ -308,6 +309,7 @@ std::optional<StageStamp> loadFusionState(const fs::path& path, uint64_t key, Fu
     in.pod(r.map_scores);
     in.pod(r.parked_kept_pct);
     in.pod(r.refined_points);
+    in.pod(r.dropped_short_lived);
     for (double* t : {&r.accumulate_s, &r.propagate_s, &r.iwu_s, &r.outputs_s}) in.pod(*t);
   });
 }

@@ -1,0 +1,148 @@
+// The short-lived rule (fusion/short_lived.hpp) on a hand-made map with hand-made matches: a
+// far wall whose 0.1 m points are each matched by one scan, but by scans spread over seconds,
+// stays; a trail matched over 0.2 s leaves, unless it is labelled, was seen by two scans, lies
+// at the end of the log, or nothing near it was ever matched.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+#include "unilips/fusion/short_lived.hpp"
+
+using namespace unilips::fusion;
+
+namespace {
+
+constexpr int kScans = 60;  // 10 Hz: 0.0 .. 5.9 s
+
+struct Scene {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint16_t> labels;
+  std::vector<uint32_t> observations;
+  std::vector<int> scan;  // the one scan that matches each point, -1 = none
+};
+
+// 400 wall points (x = 20 m, 0.1 m grid) matched by scans 12..47 in a scrambled order; trails of
+// 30 points (0.1 m apart along y, 10 per scan) at x = 10 (scans 20..22), x = 12 (labelled
+// road), x = 14 (seen by two scans), x = 16 (scans 57..59: the log's last 0.3 s); one point at
+// x = 30 that no scan matched.
+Scene scene() {
+  Scene s;
+  const auto add = [&](const Eigen::Vector3f& p, uint16_t label, uint32_t seen, int scan) {
+    s.points.push_back(p);
+    s.labels.push_back(label);
+    s.observations.push_back(seen);
+    s.scan.push_back(scan);
+  };
+  for (int k = 0; k < 400; ++k)
+    add({20.f, 0.1f * static_cast<float>(k % 20), 0.1f * static_cast<float>(k / 20)}, 0, 1,
+        12 + (k * 7) % 36);
+  const auto trail = [&](float x, uint16_t label, uint32_t seen, int first_scan) {
+    for (int k = 0; k < 30; ++k)
+      add({x, 0.1f * static_cast<float>(k), 0.5f}, label, seen, first_scan + k / 10);
+  };
+  trail(10.f, 0, 1, 20);
+  trail(12.f, 40, 1, 20);
+  trail(14.f, 0, 2, 20);
+  trail(16.f, 0, 1, 57);
+  add({30.f, 0.f, 0.f}, 0, 1, -1);
+  return s;
+}
+
+// The matches of every scan: one scan point on each map point that scan matches, exactly on it.
+ObservationWindow windowOf(const Scene& s) {
+  ObservationWindow w(s.points.size());
+  for (int i = 0; i < kScans; ++i) {
+    ScanMatches m;
+    m.radius_m = 1.f;
+    for (std::size_t p = 0; p < s.points.size(); ++p)
+      if (s.scan[p] == i) m.match.push_back({static_cast<int>(p), 0.f});
+    w.addScan(static_cast<uint32_t>(i), m, 0.3f);
+  }
+  return w;
+}
+
+std::vector<double> times() {
+  std::vector<double> t(kScans);
+  for (int i = 0; i < kScans; ++i) t[i] = 0.1 * i;
+  return t;
+}
+
+}  // namespace
+
+TEST(ObservationWindow, KeepsTheFirstAndLastScanMatchingWithinTheRadius) {
+  ObservationWindow w(3);
+  ScanMatches m;
+  m.radius_m = 1.f;
+  m.match = {{0, 0.01f}, {1, 0.25f}, {-1, 0.f}};  // point 1 at 0.5 m: beyond 0.3 m
+  w.addScan(7, m, 0.3f);
+  w.addScan(3, m, 0.3f);
+  w.addScan(9, m, 0.3f);
+  EXPECT_TRUE(w.seen(0));
+  EXPECT_EQ(w.first(0), 3);
+  EXPECT_EQ(w.last(0), 9);
+  EXPECT_FALSE(w.seen(1));
+  EXPECT_FALSE(w.seen(2));
+  EXPECT_THROW(w.addScan(1, m, 1.5f), std::invalid_argument);  // beyond the search radius
+}
+
+TEST(ShortLived, TheTrailLeavesTheWallAndTheExceptionsStay) {
+  const Scene s = scene();
+  const MapIndex index(s.points);
+  const ObservationWindow window = windowOf(s);
+  std::vector<uint8_t> is_static(s.points.size(), 1);
+  is_static[400] = 0;  // a trail point the IWU already removed: not counted again
+  EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                     ShortLivedConfig{}, is_static),
+            29u);
+  for (std::size_t p = 0; p < s.points.size(); ++p)
+    EXPECT_EQ(is_static[p], p >= 400 && p < 430 ? 0 : 1) << p;
+
+  // A window as long as the wall's lets the wall go too; without the edge margin the trail at
+  // the log's end goes as well.
+  ShortLivedConfig lax;
+  lax.max_span_s = 10.0;
+  lax.edge_margin_s = 0.0;
+  std::vector<uint8_t> all(s.points.size(), 1);
+  EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                     lax, all),
+            400u + 30u + 30u);
+  // Two observations allowed: the twice-seen trail goes.
+  ShortLivedConfig twice;
+  twice.max_observations = 2;
+  std::vector<uint8_t> flags(s.points.size(), 1);
+  EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                     twice, flags),
+            60u);
+  // Off.
+  ShortLivedConfig off;
+  off.max_observations = 0;
+  std::vector<uint8_t> kept(s.points.size(), 1);
+  EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                     off, kept),
+            0u);
+}
+
+TEST(ShortLived, RejectsMismatchedSizesAndBadSettings) {
+  const Scene s = scene();
+  const MapIndex index(s.points);
+  const ObservationWindow window = windowOf(s);
+  std::vector<uint8_t> flags(s.points.size(), 1), short_flags(3, 1);
+  EXPECT_THROW(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                        {}, short_flags),
+               std::invalid_argument);
+  ShortLivedConfig bad;
+  bad.radius_m = 0.0;
+  EXPECT_THROW(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                        bad, flags),
+               std::invalid_argument);
+  bad = {};
+  bad.max_span_s = -1.0;
+  EXPECT_THROW(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                        bad, flags),
+               std::invalid_argument);
+  // A window naming scan 59 with the times of 30 scans.
+  EXPECT_THROW(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window,
+                                        std::vector<double>(30, 0.0), {}, flags),
+               std::invalid_argument);
+}

@@ -30,19 +30,25 @@ class RangeGrid {
     r_min_ = &kept;
     r_min_->assign(grid.size(), kInf);
   }
-  // Adds a sensor-frame point exactly as visibleMask bins it; its bin (kNoBin: it takes no part)
-  // and range go to `bin` and `range`.
-  void add(const Eigen::Vector3f& q, std::vector<uint32_t>& bin, std::vector<float>& range) {
-    const float r = q.norm();
-    range.push_back(r);
-    if (!(std::isfinite(r) && r >= min_range_)) {
-      bin.push_back(kNoBin);
-      return;
+  // Adds sensor-frame points q[0, n) exactly as visibleMask bins them (their bins found four at
+  // a time, BinGrid::binsOf); each one's bin (kNoBin: it takes no part) and range are appended
+  // to `bin` and `range`.
+  void addAll(const Eigen::Vector3f* q, std::size_t n, std::vector<uint32_t>& bin,
+              std::vector<float>& range) {
+    const std::size_t first = bin.size();
+    bin.resize(first + n);
+    range.resize(first + n);
+    grid_.binsOf(q, n, bin.data() + first);
+    for (std::size_t k = 0; k < n; ++k) {
+      const float r = q[k].norm();
+      range[first + k] = r;
+      if (!(std::isfinite(r) && r >= min_range_)) {
+        bin[first + k] = kNoBin;
+        continue;
+      }
+      float& slot = (*r_min_)[bin[first + k]];
+      slot = std::min(slot, r);
     }
-    const uint32_t b = grid_.binOf(q);
-    bin.push_back(b);
-    float& slot = (*r_min_)[b];
-    slot = std::min(slot, r);
   }
   float rMin(uint32_t bin) const { return (*r_min_)[bin]; }
   // Whether every bin a sphere (centre c, sensor frame, radius rho) can reach holds a range
@@ -104,14 +110,16 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   out.map.points_sensor.clear(), out.map.labels.clear(), out.map.indices.clear();
   const detail::BinGrid grid(culling);
   RangeGrid r_min(grid, culling);
-  // Per point taken (occluders first): its bin, range and, for map points, sorted index and
-  // sensor-frame point. Kept by the calling thread across calls; nothing below waits on TBB, so
-  // no other call can run on this thread in the meantime and share them.
+  // Per point taken (occluders first): its bin, range and, for map points, sorted index (the
+  // sensor-frame point is computed again for the visible ones: 12 bytes less per point, tens of
+  // MB per thread on a long drive), and one block's sensor-frame points. Kept by the calling
+  // thread across calls; nothing below waits on TBB, so no other call can run on this thread in
+  // the meantime and share them.
   thread_local std::vector<uint32_t> bin, taken_index;
   thread_local std::vector<float> range;
-  thread_local std::vector<Eigen::Vector3f> taken_point;
-  bin.clear(), range.clear(), taken_index.clear(), taken_point.clear();
-  for (const Eigen::Vector3f& q : occluders_sensor) r_min.add(q, bin, range);
+  thread_local std::vector<Eigen::Vector3f> block_points;
+  bin.clear(), range.clear(), taken_index.clear();
+  r_min.addAll(occluders_sensor.data(), occluders_sensor.size(), bin, range);
   const double base = cullingTolerance(culling, 0.0);
 
   // The blocks that may hold points within range, nearest possible range first.
@@ -139,6 +147,10 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   // Nearest first: a block hidden in every bin it can reach (with a margin for rounding) is
   // culled whole by the rule -- its points lie farther than r_min + T(r) everywhere, and the
   // final r_min is at most the one seen here -- and cannot lower an r_min: it is skipped.
+  // The sensor-frame point of sorted map point k, as gather() computes it.
+  const auto toSensor = [&](uint32_t k) {
+    return (R_lidar_world * (points_[k].cast<double>() - t)).cast<float>().eval();
+  };
   thread_local std::vector<std::pair<uint32_t, uint32_t>> kept;  // (block, first point taken)
   kept.clear();
   for (const Candidate& c : order) {
@@ -149,15 +161,14 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
     kept.emplace_back(c.block, static_cast<uint32_t>(taken_index.size()));
     // A block within range whole (1 mm to spare) needs no test per point.
     const bool whole = c.centre_sensor.norm() + block.radius_m <= max_range_m - 1e-3;
+    block_points.clear();
     for (uint32_t k = block.begin; k < blockEnd(c.block); ++k) {
-      // The sensor-frame point as gather() computes it.
       const Eigen::Vector3d d = points_[k].cast<double>() - t;
       if (!whole && !(d.squaredNorm() <= r2)) continue;
-      const Eigen::Vector3f q = (R_lidar_world * d).cast<float>();
-      r_min.add(q, bin, range);
       taken_index.push_back(k);
-      taken_point.push_back(q);
+      block_points.push_back(toSensor(k));
     }
+    r_min.addAll(block_points.data(), block_points.size(), bin, range);
   }
 
   // The rule with the final r_min, exactly as visibleMask evaluates it.
@@ -176,7 +187,7 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
          ++o) {
       const std::size_t j = n_occluders + o;
       if (!visible(j) || (free_space && free_space->seenThroughInBin(bin[j], range[j]))) continue;
-      out.map.points_sensor.push_back(taken_point[o]);
+      out.map.points_sensor.push_back(toSensor(taken_index[o]));
       out.map.labels.push_back(labels_[taken_index[o]]);
       out.map.indices.push_back(original_[taken_index[o]]);
     }

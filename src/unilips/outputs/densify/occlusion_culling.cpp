@@ -119,16 +119,16 @@ std::vector<uint8_t> visibleMask(const std::vector<Eigen::Vector3f>& points,
   std::atomic<uint32_t> lowest{kNoBin}, highest{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& block) {
     uint32_t lo = kNoBin, hi = 0;
+    grid.binsOf(points.data() + block.begin(), block.size(), bin + block.begin());
     for (std::size_t i = block.begin(); i != block.end(); ++i) {
-      const Eigen::Vector3f& p = points[i];
-      const float r = p.norm();
+      const float r = points[i].norm();
       range[i] = r;
-      const uint32_t b = (std::isfinite(r) && r >= min_range) ? grid.binOf(p) : kNoBin;
-      bin[i] = b;
-      if (b != kNoBin) {
-        lo = std::min(lo, b);
-        hi = std::max(hi, b);
+      if (!(std::isfinite(r) && r >= min_range)) {
+        bin[i] = kNoBin;
+        continue;
       }
+      lo = std::min(lo, bin[i]);
+      hi = std::max(hi, bin[i]);
     }
     atomicMin(lowest, lo);
     atomicMax(highest, hi);

@@ -52,10 +52,12 @@ void RawScanBins::reset(const std::vector<Eigen::Vector3f>& raw) {
   std::fill(nearest_m_.begin(), nearest_m_.end(), std::numeric_limits<float>::infinity());
   const auto min_range = static_cast<float>(config_.min_range_m);
   const auto cols = static_cast<uint32_t>(culling_grid_.cols);
-  for (const Eigen::Vector3f& p : raw) {
-    const float r = p.norm();
+  raw_bins_.resize(raw.size());
+  culling_grid_.binsOf(raw.data(), raw.size(), raw_bins_.data());
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    const float r = raw[k].norm();
     if (!(r >= min_range) || !std::isfinite(r)) continue;
-    const uint32_t b = culling_grid_.binOf(p);
+    const uint32_t b = raw_bins_[k];
     float& nearest =
         nearest_m_[static_cast<std::size_t>(row_of_[b / cols]) * cols_ + col_of_[b % cols]];
     nearest = std::min(nearest, r);

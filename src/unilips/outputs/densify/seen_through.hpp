@@ -57,6 +57,7 @@ class RawScanBins {
   std::vector<uint32_t> row_of_, col_of_;  // culling row / column -> free-space row / column
   uint32_t cols_ = 0;                      // free-space columns
   std::vector<float> nearest_m_;           // per free-space bin, +inf when empty
+  std::vector<uint32_t> raw_bins_;         // reset()'s culling bin per raw point (kept memory)
 };
 
 }  // namespace unilips::densify

@@ -51,6 +51,11 @@ struct BinGrid {
     row = std::clamp(row, 0, rows - 1);
     return static_cast<uint32_t>(row) * static_cast<uint32_t>(cols) + static_cast<uint32_t>(col);
   }
+
+  // binOf of points[0, n) into bins[0, n): the same bins, four points at a time
+  // (spherical_bins.cpp, built so that the loop vectorises). A point that is not finite gets
+  // some bin in range; callers that bin only finite points replace it.
+  void binsOf(const Eigen::Vector3f* points, std::size_t n, uint32_t* bins) const;
 };
 
 }  // namespace unilips::densify::detail

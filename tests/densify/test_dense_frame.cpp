@@ -188,7 +188,8 @@ TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
   for (const Eigen::Vector3f& p : s.map_sensor)
     map_world.push_back((T * p.cast<double>()).cast<float>());
   const StaticMapTiles map(map_world, s.map_labels);
-  DenseFrameConfig culled, none, every_block, coarse_free_space, no_free_space;
+  DenseFrameConfig culled, none, every_block, coarse_free_space, no_free_space, points_only;
+  points_only.points_only = true;
   none.culling.rule = unilips::densify::CullingRule::none;
   every_block.skip_hidden_blocks = false;
   coarse_free_space.seen_through.azimuth_bin_deg = 2.0;
@@ -209,6 +210,7 @@ TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
                         {few, no_intensity, no_labels, {s.object}, culled},
                         {s.raw, s.raw_intensity, s.raw_labels, {s.object}, coarse_free_space},
                         {s.raw, s.raw_intensity, s.raw_labels, {s.object}, no_free_space},
+                        {s.raw, s.raw_intensity, s.raw_labels, {s.object}, points_only},
                         {s.raw, s.raw_intensity, s.raw_labels, {s.object}, culled}};
   DenseFrameWorkspace work;
   DenseFrame out;
@@ -218,6 +220,11 @@ TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
     const DenseFrame fresh =
         densifyFrame(map, T, c.raw, c.intensity, c.labels, c.objects, c.config);
     EXPECT_EQ(out.points, fresh.points);
+    if (c.config.points_only) {  // the same points as the full frame, nothing else
+      EXPECT_EQ(out.points,
+                densifyFrame(map, T, c.raw, c.intensity, c.labels, c.objects, culled).points);
+      EXPECT_TRUE(out.intensity.empty() && out.labels.empty() && out.source.empty());
+    }
     EXPECT_EQ(out.intensity, fresh.intensity);
     EXPECT_EQ(out.labels, fresh.labels);
     EXPECT_EQ(out.source, fresh.source);

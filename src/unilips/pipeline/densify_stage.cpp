@@ -125,8 +125,10 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
 // The dense frame's point counts by range and per camera the dense and raw depth maps (and the
 // truth, when present).
 // A frame's working memory, taken from a pool for the frame's task and given back after it:
-// the buffers (tens of MB) are reused from frame to frame instead of faulted in afresh. A pool,
-// not thread-local storage: a thread waiting inside a frame's nested parallel loop may run
+// the buffers (tens of MB) are reused from frame to frame of a batch instead of faulted in
+// afresh, and freed after each batch, so that buffers grown for the largest frame of a long drive
+// are not held for all the others (1000 frames: 1279 MB peak when kept for the whole stage). A
+// pool, not thread-local storage: a thread waiting inside a frame's nested parallel loop may run
 // another frame.
 struct FrameBuffers {
   densify::DenseFrameWorkspace work;
@@ -145,6 +147,10 @@ class BufferPool {
   void giveBack(std::unique_ptr<FrameBuffers> b) {
     const std::lock_guard<std::mutex> lock(mutex_);
     free_.push_back(std::move(b));
+  }
+  void clear() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    free_.clear();
   }
 
  private:
@@ -194,6 +200,8 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
   eval::DensityAccumulator density(config.bin_edges_m);
   const std::size_t n = scans.size();
   BufferPool pool;
+  densify::DenseFrameConfig frame_config = config.frame;
+  frame_config.points_only = !config.write_scans;  // intensities and labels go only to the scans
   const auto frame = [&](std::size_t i, FrameProducts& p) {
     // A frame the LiDAR branch skipped (empty or unreadable scan) has no raw points: its dense
     // frame is the map and the tracked objects at its pose. The input is read again only for
@@ -208,7 +216,7 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
                              : std::vector<densify::PlacedObject>{};
     std::unique_ptr<FrameBuffers> buffers = pool.take();
     densify::DenseFrame& d = buffers->frame;
-    densify::densifyFrame(tiles, poses[i], *scan, intensity, labels.get(i), objects, config.frame,
+    densify::densifyFrame(tiles, poses[i], *scan, intensity, labels.get(i), objects, frame_config,
                           buffers->work, d);
     const std::string name = seq.frameName(i);
     if (config.write_scans) {
@@ -246,6 +254,7 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     const std::size_t e = std::min(n, b + kBatch);
     std::vector<FrameProducts> products(e - b);
     tbb::parallel_for(b, e, [&](std::size_t i) { frame(i, products[i - b]); });
+    pool.clear();
     for (std::size_t i = b; i < e; ++i) {
       FrameProducts& p = products[i - b];
       r.dense_points += p.dense_points;

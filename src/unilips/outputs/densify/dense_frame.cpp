@@ -23,11 +23,11 @@ void appendVisible(const std::vector<Eigen::Vector3f>& src, const std::vector<ui
   }
 }
 
-// Reserves room for n elements with a quarter to spare when it must grow: the frames of a drive
+// Reserves room for n elements with an eighth to spare when it must grow: the frames of a drive
 // grow by a little, frame after frame, and an exact reservation would move the buffer each time.
 template <typename T>
 void reserveFor(std::vector<T>& v, std::size_t n) {
-  if (n > v.capacity()) v.reserve(n + n / 4);
+  if (n > v.capacity()) v.reserve(n + n / 8);
 }
 
 }  // namespace
@@ -94,6 +94,15 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
       static_cast<std::size_t>(
           std::count(culled.occluder_visible.begin() + n_raw, culled.occluder_visible.end(), 1));
   out.points.clear(), out.intensity.clear(), out.labels.clear(), out.source.clear();
+  const auto& m = culled.map;
+  if (config.points_only) {
+    reserveFor(out.points, kept);
+    out.points.assign(raw_points.begin(), raw_points.end());
+    out.points.insert(out.points.end(), m.points_sensor.begin(), m.points_sensor.end());
+    for (std::size_t i = 0; i < object_points.size(); ++i)
+      if (culled.occluder_visible[n_raw + i]) out.points.push_back(object_points[i]);
+    return;
+  }
   reserveFor(out.points, kept);
   reserveFor(out.intensity, kept);
   reserveFor(out.labels, kept);
@@ -108,7 +117,6 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
   else
     out.labels.assign(raw_labels.begin(), raw_labels.end());
   out.source.assign(n_raw, static_cast<uint8_t>(PointSource::raw));
-  const auto& m = culled.map;
   out.points.insert(out.points.end(), m.points_sensor.begin(), m.points_sensor.end());
   out.intensity.resize(out.intensity.size() + m.points_sensor.size(), 0.f);
   out.labels.insert(out.labels.end(), m.labels.begin(), m.labels.end());

@@ -33,6 +33,9 @@ struct DenseFrameConfig {
   // points before the culling (so they hide nothing), map points after it (map points culled
   // behind a dropped one stay culled: the map is culled while it is gathered).
   SeenThroughConfig seen_through;
+  // Only DenseFrame::points is filled (intensity, labels and source stay empty): for callers
+  // that use the geometry alone (depth maps, density), 7 bytes less per point.
+  bool points_only = false;
 };
 
 enum class PointSource : uint8_t { raw = 0, map = 1, object = 2 };

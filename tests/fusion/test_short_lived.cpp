@@ -4,6 +4,8 @@
 // at the end of the log, or nothing near it was ever matched.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -121,6 +123,85 @@ TEST(ShortLived, TheTrailLeavesTheWallAndTheExceptionsStay) {
   EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
                                      off, kept),
             0u);
+}
+
+namespace {
+
+// The rule evaluated plainly: the radius query for every candidate.
+std::vector<uint8_t> plainRule(const std::vector<Eigen::Vector3f>& points, const MapIndex& index,
+                               const std::vector<uint16_t>& labels,
+                               const std::vector<uint32_t>& observations,
+                               const ObservationWindow& w, const std::vector<double>& t,
+                               const ShortLivedConfig& c, std::vector<uint8_t> is_static) {
+  std::vector<uint8_t> out = is_static;
+  std::vector<int> nb;
+  for (std::size_t m = 0; m < points.size(); ++m) {
+    if (!is_static[m] || labels[m] != 0 || observations[m] > c.max_observations) continue;
+    index.radius(points[m], static_cast<float>(c.radius_m), nb);
+    int lo = 1 << 30, hi = -1;
+    for (int k : nb)
+      if (w.seen(k)) lo = std::min(lo, w.first(k)), hi = std::max(hi, w.last(k));
+    if (hi < 0) continue;
+    const bool cut =
+        t[lo] - t.front() < c.edge_margin_s - 1e-3 || t.back() - t[hi] < c.edge_margin_s - 1e-3;
+    if (!cut && t[hi] - t[lo] <= c.max_span_s + 1e-3) out[m] = 0;
+  }
+  return out;
+}
+
+}  // namespace
+
+// Random clusters with random windows (short ones for some clusters), random labels and counts:
+// the same points leave as with the plain rule, with increasing and with unordered timestamps.
+TEST(ShortLived, TheSameVerdictsAsTheRadiusQueryForEveryCandidate) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  std::vector<Eigen::Vector3f> points;
+  std::vector<uint16_t> labels;
+  std::vector<uint32_t> observations;
+  std::vector<std::pair<int, int>> windows;  // first, last; -1 = never matched
+  for (int cluster = 0; cluster < 60; ++cluster) {
+    const Eigen::Vector3f centre(8.f * u(rng), 8.f * u(rng), 2.f * u(rng));
+    const float spread = 0.2f + 1.5f * u(rng);
+    const int start = static_cast<int>(60 * u(rng));
+    const int length =
+        cluster % 3 == 0 ? 1 + static_cast<int>(5 * u(rng)) : 1 + static_cast<int>(40 * u(rng));
+    for (int k = 0; k < 80; ++k) {
+      points.push_back(centre + spread * Eigen::Vector3f(u(rng) - .5f, u(rng) - .5f, u(rng) - .5f));
+      labels.push_back(u(rng) < 0.2f ? 40 : 0);
+      observations.push_back(static_cast<uint32_t>(3 * u(rng)));
+      const int first = std::min(59, start + static_cast<int>(length * u(rng)));
+      const int last = std::min(59, first + static_cast<int>(3 * u(rng)));
+      windows.emplace_back(u(rng) < 0.1f ? -1 : first, last);
+    }
+  }
+  const MapIndex index(points);
+  ObservationWindow window(points.size());
+  for (int i = 0; i < kScans; ++i) {
+    ScanMatches m;
+    m.radius_m = 1.f;
+    for (std::size_t p = 0; p < points.size(); ++p)
+      if (windows[p].first >= 0 && (windows[p].first == i || windows[p].second == i))
+        m.match.push_back({static_cast<int>(p), 0.f});
+    window.addScan(static_cast<uint32_t>(i), m, 0.3f);
+  }
+  std::vector<double> unordered = times();
+  std::swap(unordered[10], unordered[40]);
+  std::size_t dropped_any = 0;
+  for (const std::vector<double>& t : {times(), unordered})
+    for (const double span : {0.3, 1.0, 2.5}) {
+      ShortLivedConfig c;
+      c.max_observations = 2;
+      c.max_span_s = span;
+      std::vector<uint8_t> is_static(points.size(), 1);
+      for (std::size_t p = 0; p < points.size(); p += 17) is_static[p] = 0;
+      const std::vector<uint8_t> want =
+          plainRule(points, index, labels, observations, window, t, c, is_static);
+      dropShortLivedUnlabelled(points, index, labels, observations, window, t, c, is_static);
+      EXPECT_EQ(is_static, want) << span;
+      dropped_any += static_cast<std::size_t>(std::count(want.begin(), want.end(), 0));
+    }
+  EXPECT_GT(dropped_any, 6u * (points.size() / 17 + 1));  // the rule did drop points
 }
 
 TEST(ShortLived, RejectsMismatchedSizesAndBadSettings) {

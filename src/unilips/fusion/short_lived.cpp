@@ -46,24 +46,62 @@ std::size_t dropShortLivedUnlabelled(const std::vector<Eigen::Vector3f>& map_poi
   const double log_begin = scan_times_s.front(), log_end = scan_times_s.back();
   const auto radius = static_cast<float>(config.radius_m);
 
+  const auto candidate = [&](std::size_t m) {
+    return is_static[m] && labels[m] == 0 && observations[m] <= config.max_observations;
+  };
+  // The matched scans of a set of map points, and the rule's verdict on them.
+  struct Span {
+    int32_t lo = std::numeric_limits<int32_t>::max(), hi = -1;
+    void add(const ObservationWindow& w, std::size_t k) {
+      if (!w.seen(k)) return;
+      lo = std::min(lo, w.first(k));
+      hi = std::max(hi, w.last(k));
+    }
+  };
+  const auto tooLongOrCut = [&](const Span& w) {  // settles "stays", for any superset too
+    const double t_lo = scan_times_s[static_cast<std::size_t>(w.lo)];
+    const double t_hi = scan_times_s[static_cast<std::size_t>(w.hi)];
+    return t_lo - log_begin < config.edge_margin_s - kSlack ||
+           log_end - t_hi < config.edge_margin_s - kSlack ||
+           t_hi - t_lo > config.max_span_s + kSlack;
+  };
+  // A little inside the radius, so that what it finds is surely within the radius query's too.
+  const float near_r2 = radius * radius * (1.f - 1e-4f);
+  // A verdict on part of a neighbourhood holds for the whole only when later scans are not
+  // earlier in time; a log whose timestamps go back gets the full query for every candidate.
+  const bool pre_test = std::is_sorted(scan_times_s.begin(), scan_times_s.end());
+
   std::vector<uint8_t> drop(n, 0);  // decided from the flags as given: order does not matter
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& range) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, index.numCells(), 256), [&](const auto& r) {
+    std::vector<std::pair<uint32_t, uint32_t>> near_cells;
     std::vector<int> neighbours;
-    for (std::size_t m = range.begin(); m != range.end(); ++m) {
-      if (!is_static[m] || labels[m] != 0 || observations[m] > config.max_observations) continue;
-      index.radius(map_points[m], radius, neighbours);
-      int32_t lo = std::numeric_limits<int32_t>::max(), hi = -1;
-      for (const int k : neighbours) {
-        if (!window.seen(static_cast<std::size_t>(k))) continue;
-        lo = std::min(lo, window.first(static_cast<std::size_t>(k)));
-        hi = std::max(hi, window.last(static_cast<std::size_t>(k)));
+    for (std::size_t cell = r.begin(); cell != r.end(); ++cell) {
+      const auto [begin, end] = index.cellSlots(cell);
+      bool any = false;
+      for (uint32_t s = begin; s < end && !any; ++s)
+        any = candidate(static_cast<std::size_t>(index.sortedToOriginal(s)));
+      if (!any) continue;
+      index.neighbourCells(cell, near_cells);
+      for (uint32_t s = begin; s < end; ++s) {
+        const auto m = static_cast<std::size_t>(index.sortedToOriginal(s));
+        if (!candidate(m)) continue;
+        const Eigen::Vector3f p = map_points[m];
+        // The neighbours in the 27 cells around first (a subset of the neighbourhood): a window
+        // already too long, or cut by the log's ends, settles most candidates without the query.
+        if (pre_test) {
+          Span near;
+          for (const auto& [cb, ce] : near_cells)
+            for (uint32_t q = cb; q < ce; ++q)
+              if ((index.sortedPoint(q) - p).squaredNorm() <= near_r2)
+                near.add(window, static_cast<std::size_t>(index.sortedToOriginal(q)));
+          if (near.hi >= 0 && tooLongOrCut(near)) continue;
+        }
+        index.radius(p, radius, neighbours);
+        Span all;
+        for (const int k : neighbours) all.add(window, static_cast<std::size_t>(k));
+        // Nothing near was matched: no evidence either way.
+        if (all.hi >= 0 && !tooLongOrCut(all)) drop[m] = 1;
       }
-      if (hi < 0) continue;  // nothing near was matched: no evidence either way
-      const double t_lo = scan_times_s[static_cast<std::size_t>(lo)];
-      const double t_hi = scan_times_s[static_cast<std::size_t>(hi)];
-      const bool censored = t_lo - log_begin < config.edge_margin_s - kSlack ||
-                            log_end - t_hi < config.edge_margin_s - kSlack;
-      if (!censored && t_hi - t_lo <= config.max_span_s + kSlack) drop[m] = 1;
     }
   });
   std::size_t dropped = 0;

@@ -127,13 +127,18 @@ Scene scene() {
   return s;
 }
 
-TEST(DenseFrame, KeepsRawCullsWhatIsBehindAndPlacesObjectsByTheirPose) {
-  const Scene s = scene();
-  const Eigen::Isometry3d T_world_lidar = pose(1000.3, -520.7, 12.1, 0.65, 0.02);
+// The scene's map placed in the world by the sensor pose T_world_lidar.
+StaticMapTiles worldMap(const Scene& s, const Eigen::Isometry3d& T_world_lidar) {
   std::vector<Eigen::Vector3f> map_world;
   for (const Eigen::Vector3f& p : s.map_sensor)
     map_world.push_back((T_world_lidar * p.cast<double>()).cast<float>());
-  const StaticMapTiles map(map_world, s.map_labels);
+  return StaticMapTiles(map_world, s.map_labels);
+}
+
+TEST(DenseFrame, KeepsRawCullsWhatIsBehindAndPlacesObjectsByTheirPose) {
+  const Scene s = scene();
+  const Eigen::Isometry3d T_world_lidar = pose(1000.3, -520.7, 12.1, 0.65, 0.02);
+  const StaticMapTiles map = worldMap(s, T_world_lidar);
   const DenseFrame f = densifyFrame(map, T_world_lidar, s.raw, s.raw_intensity, s.raw_labels,
                                     {s.object}, DenseFrameConfig{});
   ASSERT_EQ(f.intensity.size(), f.points.size());
@@ -184,10 +189,7 @@ TEST(DenseFrame, KeepsRawCullsWhatIsBehindAndPlacesObjectsByTheirPose) {
 TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
   const Scene s = scene();
   const Eigen::Isometry3d T = pose(1000.3, -520.7, 12.1, 0.65, 0.02);
-  std::vector<Eigen::Vector3f> map_world;
-  for (const Eigen::Vector3f& p : s.map_sensor)
-    map_world.push_back((T * p.cast<double>()).cast<float>());
-  const StaticMapTiles map(map_world, s.map_labels);
+  const StaticMapTiles map = worldMap(s, T);
   DenseFrameConfig culled, none, every_block, coarse_free_space, no_free_space, points_only;
   points_only.points_only = true;
   none.culling.rule = unilips::densify::CullingRule::none;

@@ -109,20 +109,16 @@ TEST(ShortLived, TheTrailLeavesTheWallAndTheExceptionsStay) {
   EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
                                      lax, all),
             400u + 30u + 30u);
-  // Two observations allowed: the twice-seen trail goes.
-  ShortLivedConfig twice;
-  twice.max_observations = 2;
-  std::vector<uint8_t> flags(s.points.size(), 1);
-  EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
-                                     twice, flags),
-            60u);
-  // Off.
-  ShortLivedConfig off;
-  off.max_observations = 0;
-  std::vector<uint8_t> kept(s.points.size(), 1);
-  EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
-                                     off, kept),
-            0u);
+  // Two observations allowed: the twice-seen trail goes; none: the rule is off.
+  for (const auto& [max_observations, dropped] : {std::pair{2u, 60u}, std::pair{0u, 0u}}) {
+    ShortLivedConfig c;
+    c.max_observations = max_observations;
+    std::vector<uint8_t> flags(s.points.size(), 1);
+    EXPECT_EQ(dropShortLivedUnlabelled(s.points, index, s.labels, s.observations, window, times(),
+                                       c, flags),
+              dropped)
+        << max_observations;
+  }
 }
 
 namespace {

@@ -122,8 +122,6 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
   return out;
 }
 
-// The dense frame's point counts by range and per camera the dense and raw depth maps (and the
-// truth, when present).
 // A frame's working memory, taken from a pool for the frame's task and given back after it:
 // the buffers (tens of MB) are reused from frame to frame of a batch instead of faulted in
 // afresh, and freed after each batch, so that buffers grown for the largest frame of a long drive
@@ -158,6 +156,8 @@ class BufferPool {
   std::vector<std::unique_ptr<FrameBuffers>> free_;
 };
 
+// The dense frame's point counts by range and per camera the dense and raw depth maps (and the
+// truth, when present).
 struct FrameProducts {
   std::size_t dense_points = 0, raw_points = 0;
   eval::DensityAccumulator density;

@@ -1,10 +1,11 @@
 #include "unilips/eval/dynamic_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "unilips/core/kdtree.hpp"
+#include "unilips/core/map_index.hpp"
 
 namespace unilips::eval {
 namespace {
@@ -26,15 +27,18 @@ double harmonicAccuracyPct(double sa_pct, double da_pct) {
 }
 
 struct DynamicMapScorer::Impl {
-  core::KdTree tree;
-  double max_sq;
+  core::MapIndex index;
+  float max_dist_m;
 };
 
 DynamicMapScorer::DynamicMapScorer(std::vector<Eigen::Vector3f> output_map, double min_dis_m) {
   if (!(min_dis_m >= 0.0))
     throw std::invalid_argument("evaluateDynamicMap: min_dis_m must be >= 0");
-  // An empty map: nearest() reports index == size(), nothing is kept.
-  impl_ = std::make_unique<Impl>(Impl{core::KdTree(std::move(output_map)), min_dis_m * min_dis_m});
+  // A grid of 0.3 m cells (or min_dis_m when larger): a query within min_dis_m then reads the
+  // points of a few cells only. The search is exact; an empty map keeps nothing.
+  const float min_dis = static_cast<float>(min_dis_m);
+  impl_ =
+      std::make_unique<Impl>(Impl{core::MapIndex(output_map, std::max(0.3f, min_dis)), min_dis});
 }
 
 DynamicMapScorer::~DynamicMapScorer() = default;
@@ -45,12 +49,10 @@ void DynamicMapScorer::add(const std::vector<Eigen::Vector3f>& gt_points,
     throw std::invalid_argument("evaluateDynamicMap: " + std::to_string(gt_points.size()) +
                                 " GT points for " + std::to_string(gt_dynamic.size()) +
                                 " dynamic flags");
-  const core::KdTree& tree = impl_->tree;
+  const core::MapIndex& index = impl_->index;
   MapScores part;
   for (size_t i = 0; i < gt_points.size(); ++i) {
-    const core::Neighbor nb = tree.nearest(gt_points[i]);
-    const bool kept =
-        nb.index < tree.size() && static_cast<double>(nb.distance_sq) <= impl_->max_sq;
+    const bool kept = index.nearest(gt_points[i], impl_->max_dist_m) >= 0;
     if (gt_dynamic[i] != 0) {
       ++part.dynamic_total;
       if (!kept) ++part.dynamic_removed;

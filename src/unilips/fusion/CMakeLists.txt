@@ -1,5 +1,5 @@
 unilips_module(fusion
-  SOURCES map_index.cpp map_index_queries.cpp accumulation.cpp propagation.cpp spherical_image.cpp
+  SOURCES scan_matches.cpp accumulation.cpp propagation.cpp spherical_image.cpp
     ray_image.cpp iwu.cpp short_lived.cpp
   DEPS unilips::core
   PRIVATE_DEPS TBB::tbb)

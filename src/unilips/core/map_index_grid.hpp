@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace unilips::fusion::grid {
+namespace unilips::core::grid {
 
 constexpr int kBits = 21;                               // per axis in the packed key
 constexpr int64_t kOffset = int64_t{1} << (kBits - 1);  // 2^20
@@ -44,4 +44,4 @@ inline int64_t cellCoord(float v, float inv_cell) {
   return static_cast<int64_t>(f);
 }
 
-}  // namespace unilips::fusion::grid
+}  // namespace unilips::core::grid

@@ -1,4 +1,4 @@
-#include "unilips/fusion/map_index.hpp"
+#include "unilips/core/map_index.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -10,9 +10,9 @@
 #include <stdexcept>
 
 #include "unilips/core/hash.hpp"
-#include "unilips/fusion/map_index_grid.hpp"
+#include "unilips/core/map_index_grid.hpp"
 
-namespace unilips::fusion {
+namespace unilips::core {
 
 using core::mixBits;
 using grid::blockKey;
@@ -226,4 +226,4 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
   return best;
 }
 
-}  // namespace unilips::fusion
+}  // namespace unilips::core

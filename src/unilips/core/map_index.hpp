@@ -1,0 +1,104 @@
+#pragma once
+// Exact nearest / radius search over a fixed set of points (the static map M of §3.3, a map
+// scored against ground truth), on a
+// hashed uniform grid: points are sorted by cell, each occupied cell is a slot range in the
+// sorted arrays, and an open-addressing hash table finds a cell from its integer coordinates.
+// Every query is exact (equal to brute force, ties broken by the smaller point index); the grid
+// only decides which points are looked at. Queries are fastest for radii up to about cell_m.
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace unilips::core {
+
+class MapIndex {
+ public:
+  // Copies the points. cell_m: grid cell edge, m; pick the query radius used most (0.3 m =
+  // the IWU correspondence radius of §3.3). Throws std::invalid_argument when cell_m <= 0, a
+  // point is not finite, or a point lies farther than 2^20 - 2 cells from the origin.
+  explicit MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m = 0.3f);
+
+  std::size_t size() const { return packed_.size(); }
+  float cellSize() const { return cell_m_; }
+
+  // Index of the nearest point within max_dist_m (distance <= max_dist_m), -1 if none;
+  // max_dist_m may be +infinity (nearest at any distance). Equal distances: smaller index.
+  // distance_sq_out (optional) receives the squared distance, m^2.
+  int nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out = nullptr) const;
+  // All point indices within r_m (distance <= r_m) of p, ascending. `out` is cleared first.
+  void radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const;
+
+  // Two nearest queries in one walk over the cells within r_m of p: the nearest point within
+  // r_m (distance <= r_m) of all points, and of the subset flagged in `flags` (one per point,
+  // input order, non-zero = in the subset). Each equals nearest(p, r_m) over its set, indices
+  // of this index, ties to the smaller index; -1 if none. Squared distances in m^2.
+  struct NearestTwo {
+    int all = -1, sub = -1;
+    float all_d2 = 0.f, sub_d2 = 0.f;
+  };
+  NearestTwo nearestTwo(const Eigen::Vector3f& p, float r_m,
+                        const std::vector<uint8_t>& flags) const;
+
+  // Grid access for batch queries (Algorithm 1 walks cell by cell). Slots index the points in
+  // cell order: sortedPoint(s) is input point sortedToOriginal(s).
+  std::size_t numCells() const { return cell_key_.size(); }
+  std::pair<uint32_t, uint32_t> cellSlots(std::size_t cell) const {
+    return {cell_begin_[cell], cell_begin_[cell + 1]};
+  }
+  // Slot ranges of the (up to 27) occupied cells within one cell of `cell` (itself included).
+  void neighbourCells(std::size_t cell, std::vector<std::pair<uint32_t, uint32_t>>& out) const;
+  // Packed cell coordinates per cell, ascending: x major, then y, then z. Adding
+  // keyOffset(dx, dy, dz) to a key gives the key of the cell (x + dx, y + dy, z + dz), so cells
+  // around consecutive cells can be found by merge-walking this array.
+  const std::vector<uint64_t>& cellKeys() const { return cell_key_; }
+  static int64_t keyOffset(int dx, int dy, int dz);
+  Eigen::Map<const Eigen::Vector3f> sortedPoint(std::size_t s) const {
+    return Eigen::Map<const Eigen::Vector3f>(&packed_[s].x);
+  }
+  int sortedToOriginal(std::size_t s) const { return packed_[s].index; }
+
+ private:
+  struct Range {
+    uint32_t begin = 0, end = 0;  // slots of a cell, empty when begin == end
+  };
+  // Slot range of the cell at integer cell coordinates, empty when the cell is empty or out
+  // of range.
+  // The last block a query looked up (blocked_ only): the cells around a query mostly share it.
+  struct BlockMemo {
+    uint64_t key = ~uint64_t{0};
+    const Range* block = nullptr;  // its 64 ranges; null when the block is empty
+  };
+  Range findCell(int64_t x, int64_t y, int64_t z, BlockMemo* memo = nullptr) const;
+  void scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const;
+
+  float cell_m_, inv_cell_;
+  // The queries read one 16-byte record per slot: the point and its input index.
+  struct Packed {
+    float x, y, z;
+    int32_t index;
+    // Squared distance to p, m^2, computed as (point - p).squaredNorm() is.
+    float distanceSq(const Eigen::Vector3f& p) const {
+      return (Eigen::Map<const Eigen::Vector3f>(&x) - p).squaredNorm();
+    }
+  };
+  std::vector<Packed> packed_;
+  std::vector<uint64_t> cell_key_;    // per cell: packed coordinates, ascending
+  std::vector<uint32_t> cell_begin_;  // per cell: first slot; one extra entry = size()
+  struct Slot {
+    uint64_t key;         // packed cell coordinates, all ones = free
+    uint32_t begin, end;  // the cell's slots (16-byte table entries, four per cache line)
+  };
+  // Open addressing, power-of-two size, over the cells, or (blocked_) over blocks of 4 x 4 x 4
+  // cells whose 64 ranges lie side by side in block_cells_: the cells around a query then
+  // share one table entry and a few cache lines.
+  std::vector<Slot> table_;
+  bool blocked_ = false;
+  std::vector<Range> block_cells_;
+  uint64_t table_mask_ = 0;
+  // Occupied cell bounds (empty index: lo > hi).
+  int64_t lo_[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi_[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
+};
+
+}  // namespace unilips::core

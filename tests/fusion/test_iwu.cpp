@@ -135,6 +135,78 @@ TEST(Iwu, PrecomputedMatchesGiveTheSameUpdates) {
   }
 }
 
+// The representative of each map point (in-branch first, then nearer, then the smaller scan
+// index) is picked in parallel: over 40,000 scan points in chunks on several threads, with many
+// exact distance ties, the probabilities equal a serial pass in scan-point order.
+TEST(Iwu, ParallelRepresentativesEqualASerialPass) {
+  std::vector<Eigen::Vector3f> map, scan;
+  for (int i = 0; i < 2000; ++i) map.emplace_back(2.f + 0.5f * (i % 50), 0.5f * (i / 50), 0.f);
+  // Scan points on a 0.125 m lattice offset by half a step: four nearest to each map point at
+  // the same distance, others in and out of the 0.3 m branch, some beyond the 1 m search.
+  for (int j = 0; j < 40000; ++j)
+    scan.emplace_back(1.5625f + 0.125f * (j % 200), -0.4375f + 0.125f * (j / 200), 0.f);
+  // Map points above the lattice whose scan points lie 0.5 and 0.7 m off: else-branch updates.
+  for (int i = 0; i < 100; ++i) {
+    map.emplace_back(2.f + 2.f * i, -3.f, 5.f);
+    scan.emplace_back(2.f + 2.f * i, -3.f, 5.7f);
+    scan.emplace_back(2.f + 2.f * i, -3.f, 5.5f);
+  }
+  const MapIndex index(map);
+  std::vector<LabelCounts> counts(map.size());
+  for (std::size_t i = 0; i < map.size(); ++i) counts[i] = votes(static_cast<int>(i % 4), 1);
+  IwuConfig c;
+  c.r_max_m = 10;  // r* varies with the representative's range
+  StaticProbability iwu(map, index, counts, c);
+  const Eigen::Isometry3d T = at(0, 0, 0);  // exact lattice distances: ties
+  const ScanMatches m = matchScan(index, scan, T.cast<float>(), StaticProbability::searchRadius(c));
+  // The reference: the best scan point per map point, scan points visited in order.
+  std::vector<int> best(map.size(), -1);
+  const float corr2 = 0.3f * 0.3f;
+  for (std::size_t j = 0; j < scan.size(); ++j) {
+    const int i = m.within(j, 1.f);
+    if (i < 0) continue;
+    const int k = best[static_cast<std::size_t>(i)];
+    const float d2 = m.match[j].distance_sq;
+    const bool in = d2 <= corr2;
+    if (k < 0) {
+      best[static_cast<std::size_t>(i)] = static_cast<int>(j);
+      continue;
+    }
+    const float dk = m.match[static_cast<std::size_t>(k)].distance_sq;
+    if ((in && !(dk <= corr2)) || (in == (dk <= corr2) && d2 < dk))
+      best[static_cast<std::size_t>(i)] = static_cast<int>(j);
+  }
+  std::size_t ties = 0;
+  for (std::size_t j = 0; j < scan.size(); ++j) {
+    const int i = m.within(j, 1.f);
+    if (i >= 0 && best[static_cast<std::size_t>(i)] != static_cast<int>(j) &&
+        m.match[j].distance_sq == m.match[static_cast<std::size_t>(best[i])].distance_sq)
+      ++ties;
+  }
+  ASSERT_GT(ties, 1000u);  // the order among equal distances is exercised
+  for (int s = 0; s < 2; ++s) iwu.addScan(scan, T, m);
+  std::size_t in = 0, out = 0;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const double conf = confidenceOf(counts[i], c.c_unlabelled);
+    double p = c.initial_p;
+    if (best[i] >= 0) {
+      const auto j = static_cast<std::size_t>(best[i]);
+      const double r = scan[j].cast<double>().norm();
+      const double r_star = r > c.r_max_m ? c.r_max_m / r : 1.0;
+      const bool is_in = m.match[j].distance_sq <= corr2;
+      for (int k = 0; k < 2; ++k)
+        p = static_cast<float>(is_in ? inUpdate(p, r_star, conf) : outUpdate(p, r_star, conf));
+      ++(is_in ? in : out);
+    }
+    // 1e-6: the arithmetic's last bits; a tied candidate at another range differs by ~1e-3.
+    ASSERT_NEAR(iwu.probability()[i], p, 1e-6) << i;
+  }
+  EXPECT_EQ(iwu.lastScan().in, in);
+  EXPECT_EQ(iwu.lastScan().out, out);
+  EXPECT_GT(in, 500u);
+  EXPECT_EQ(out, 100u);
+}
+
 namespace unilips::fusion {
 namespace {
 

@@ -1,11 +1,16 @@
 #include "unilips/fusion/iwu.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "unilips/core/labels.hpp"
@@ -13,24 +18,21 @@
 namespace unilips::fusion {
 namespace {
 
-struct Match {
-  int map = -1;     // nearest map point within the search radius, -1 = none
-  float d2 = 0.f;   // its squared distance, m^2
-  bool in = false;  // within correspondence_m: the first branch of f_IWU
-};
-
 // r*_j = min(1, r_max / r_j), r_j = ||p_j|| in the sensor frame (r_j = 0: 1).
 double rStar(const Eigen::Vector3f& p_sensor, double r_max) {
   const double r = p_sensor.cast<double>().norm();
   return r > r_max ? r_max / r : 1.0;
 }
 
-// Representative order per map point and scan: in-branch first, then the nearer scan point,
-// then the smaller scan index.
-bool better(const Match& a, std::size_t ja, const Match& b, std::size_t jb) {
-  if (a.in != b.in) return a.in;
-  if (a.d2 != b.d2) return a.d2 < b.d2;
-  return ja < jb;
+constexpr uint64_t kNoRepresentative = ~uint64_t{0};
+
+// Representative order per map point and scan -- in-branch first, then the nearer scan point,
+// then the smaller scan index -- as one integer: bit 63 out-of-branch, bits 62..32 the squared
+// distance's bits (a non-negative float's bits order as its value and fit in 31 bits), bits
+// 31..0 the scan index. Never equal to kNoRepresentative.
+uint64_t representativeKey(bool in, float d2, std::size_t j) {
+  return (uint64_t{!in} << 63) | (uint64_t{std::bit_cast<uint32_t>(d2)} << 32) |
+         static_cast<uint32_t>(j);
 }
 
 }  // namespace
@@ -51,14 +53,13 @@ StaticProbability::StaticProbability(const std::vector<Eigen::Vector3f>& map_poi
   c_.resize(map_points.size());
   for (std::size_t i = 0; i < counts.size(); ++i)
     c_[i] = static_cast<float>(confidenceOf(counts[i], config.c_unlabelled));
-  rep_.assign(map_points.size(), -1);
+  rep_.assign(map_points.size(), kNoRepresentative);
 }
 
 void StaticProbability::update(std::size_t i, bool in, double r_star) {
   const double a = config_.alpha, c = c_[i];
   const double target = in ? r_star * (1.0 + c) : (1.0 - r_star) * (1.0 - c);
   p_[i] = static_cast<float>(a * p_[i] + (1.0 - a) * target);
-  ++(in ? stats_.in : stats_.out);
 }
 
 float StaticProbability::searchRadius(const IwuConfig& config) {
@@ -80,43 +81,67 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
   const float search = searchRadius(config_);
   if (matches.match.size() != scan.size() || !(matches.radius_m >= search))
     throw std::invalid_argument("StaticProbability::addScan: matches of another scan or radius");
+  if (scan.size() > std::numeric_limits<uint32_t>::max())
+    throw std::invalid_argument("StaticProbability::addScan: more than 2^32 - 1 scan points");
   stats_ = {};
   const auto corr = static_cast<float>(config_.correspondence_m);
   const float corr2 = corr * corr;
-  std::vector<Match> match(scan.size());
-  for (std::size_t j = 0; j < scan.size(); ++j) {
-    Match& m = match[j];
-    m.map = matches.within(j, search);
-    if (m.map < 0) continue;
-    m.d2 = matches.match[j].distance_sq;
-    m.in = m.d2 <= corr2;
-  }
   tbb::task_arena arena(config_.num_threads > 0 ? config_.num_threads : tbb::task_arena::automatic);
-  // The updates, in scan-point order; rep_ marks the map points updated by this scan.
+  // The map points this scan updates; rep_ holds each one's representative key meanwhile.
   std::vector<std::size_t> touched;
-  for (std::size_t j = 0; j < scan.size(); ++j) {
-    const Match& m = match[j];
-    if (m.map < 0) continue;
-    const auto i = static_cast<std::size_t>(m.map);
-    if (!config_.one_update_per_map_point_per_scan) {
-      update(i, m.in, rStar(scan[j], config_.r_max_m));
-      if (rep_[i] < 0) touched.push_back(i);
-      rep_[i] = static_cast<int>(j);
-      continue;
-    }
-    if (rep_[i] < 0) {
-      touched.push_back(i);
-      rep_[i] = static_cast<int>(j);
-    } else {
-      const auto k = static_cast<std::size_t>(rep_[i]);
-      if (better(m, j, match[k], k)) rep_[i] = static_cast<int>(j);
+  if (config_.one_update_per_map_point_per_scan) {
+    // Each scan point offers its key to its map point; the smallest key wins whatever the
+    // threads' order, so the updates equal those of a pass in scan-point order.
+    tbb::enumerable_thread_specific<std::vector<std::size_t>> firsts;
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.size(), 4096),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          auto& mine = firsts.local();
+                          for (std::size_t j = r.begin(); j != r.end(); ++j) {
+                            const int m = matches.within(j, search);
+                            if (m < 0) continue;
+                            const float d2 = matches.match[j].distance_sq;
+                            const uint64_t key = representativeKey(d2 <= corr2, d2, j);
+                            std::atomic_ref<uint64_t> slot(rep_[static_cast<std::size_t>(m)]);
+                            uint64_t old = slot.load(std::memory_order_relaxed);
+                            while (key < old && !slot.compare_exchange_weak(
+                                                    old, key, std::memory_order_relaxed)) {
+                            }
+                            if (old == kNoRepresentative)
+                              mine.push_back(static_cast<std::size_t>(m));
+                          }
+                        });
+    });
+    for (auto& part : firsts) touched.insert(touched.end(), part.begin(), part.end());
+    const std::size_t updated_in = arena.execute([&] {
+      return tbb::parallel_reduce(
+          tbb::blocked_range<std::size_t>(0, touched.size(), 4096), std::size_t{0},
+          [&](const tbb::blocked_range<std::size_t>& r, std::size_t in) {
+            for (std::size_t k = r.begin(); k != r.end(); ++k) {
+              const std::size_t i = touched[k];
+              const bool is_in = (rep_[i] >> 63) == 0;
+              update(i, is_in, rStar(scan[rep_[i] & 0xffffffffu], config_.r_max_m));
+              in += is_in;
+            }
+            return in;
+          },
+          std::plus<>());
+    });
+    stats_.in = updated_in;
+    stats_.out = touched.size() - updated_in;
+  } else {
+    // One update per scan point, in scan-point order (a map point may be updated repeatedly).
+    for (std::size_t j = 0; j < scan.size(); ++j) {
+      const int m = matches.within(j, search);
+      if (m < 0) continue;
+      const auto i = static_cast<std::size_t>(m);
+      const bool in = matches.match[j].distance_sq <= corr2;
+      update(i, in, rStar(scan[j], config_.r_max_m));
+      ++(in ? stats_.in : stats_.out);
+      if (rep_[i] == kNoRepresentative) touched.push_back(i);
+      rep_[i] = 0;
     }
   }
-  if (config_.one_update_per_map_point_per_scan)
-    for (const std::size_t i : touched) {
-      const auto j = static_cast<std::size_t>(rep_[i]);
-      update(i, match[j].in, rStar(scan[j], config_.r_max_m));
-    }
   if (config_.free_space_evidence && !scan.empty()) {
     // Free space: P <- alpha P for map points this scan saw through and did not update.
     const FreeSpaceEvidenceConfig& f = config_.free_space;
@@ -131,7 +156,7 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, map_.size(), 8192),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                            if (rep_[i] >= 0) continue;
+                            if (rep_[i] != kNoRepresentative) continue;
                             const Eigen::Vector3f p = T_sw * map_[i];
                             const float d2 = p.squaredNorm();
                             if (d2 < lo2 || d2 > hi2) continue;
@@ -147,7 +172,7 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
     });
     stats_.seen_through = static_cast<std::size_t>(std::count(seen.begin(), seen.end(), 1));
   }
-  for (const std::size_t i : touched) rep_[i] = -1;
+  for (const std::size_t i : touched) rep_[i] = kNoRepresentative;
 }
 
 std::vector<uint8_t> StaticProbability::isStatic() const {

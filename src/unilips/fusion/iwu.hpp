@@ -107,7 +107,9 @@ class StaticProbability {
   const MapIndex& index_;
   IwuConfig config_;
   std::vector<float> p_, c_;
-  std::vector<int> rep_;  // per map point: representative scan point this scan, -1 = none
+  // Per map point: the key of its representative scan point in the scan being added (iwu.cpp),
+  // all ones = none.
+  std::vector<uint64_t> rep_;
   Stats stats_;
 };
 

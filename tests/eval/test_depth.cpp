@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "unilips/eval/depth.hpp"
@@ -109,6 +110,40 @@ TEST(DepthMetrics, KittiPngQuantisationStaysBelowHalfAStep) {
     }
   }
   EXPECT_EQ(pixels, 32u);
+}
+
+// Image sums computed apart -- here from threads, last image first -- then added in image
+// order give bit-identical figures to images added one by one; sums of another bin layout are
+// refused.
+TEST(DepthMetrics, ImageSumsComputedApartAddUpToTheSameFigures) {
+  std::vector<cv::Mat> gt, pred;
+  for (int k = 0; k < 6; ++k) {
+    gt.push_back(image(2, 3, {10.f + k, 90.f, 200.f - k, 0, 30.f, 149.f}));
+    pred.push_back(image(2, 3, {12.f, 85.f + k, 0, 5, 29.5f + 0.1f * k, 140.f}));
+  }
+  DepthEvaluator one_by_one, apart;
+  for (std::size_t k = 0; k < gt.size(); ++k) one_by_one.add(gt[k], pred[k]);
+  std::vector<DepthEvaluator::ImageSums> sums(gt.size());
+  std::vector<std::thread> threads;
+  for (std::size_t k = gt.size(); k-- > 0;)
+    threads.emplace_back([&, k] { sums[k] = apart.imageSums(gt[k], pred[k]); });
+  for (auto& t : threads) t.join();
+  for (const auto& s : sums) apart.add(s);
+  const auto a = one_by_one.result(), b = apart.result();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].pixels, b[k].pixels);
+    EXPECT_EQ(a[k].gt_pixels, b[k].gt_pixels);
+    EXPECT_EQ(a[k].images, b[k].images);
+    if (a[k].images == 0) continue;
+    EXPECT_EQ(a[k].mae_m, b[k].mae_m);
+    EXPECT_EQ(a[k].rmse_m, b[k].rmse_m);
+    EXPECT_EQ(a[k].irmse, b[k].irmse);
+  }
+  EXPECT_EQ(a[0].pixels, 12u);  // 10/12, 30/29.5 per image (gt 0 and pred 0 are not compared)
+  EXPECT_EQ(a[2].gt_pixels, 6u);
+  DepthEvaluator two_bins(unilips::eval::DepthEvalConfig{{0, 80, 150}, {}});
+  EXPECT_THROW(two_bins.add(sums[0]), std::invalid_argument);
 }
 
 TEST(DepthMetrics, RejectsBadInput) {

@@ -69,10 +69,11 @@ DepthEvaluator::DepthEvaluator(DepthEvalConfig config) : config_(std::move(confi
   bins_.resize(config_.bin_edges_m.size() - 1);
 }
 
-void DepthEvaluator::add(const cv::Mat& gt_m, const cv::Mat& pred_m) {
+DepthEvaluator::ImageSums DepthEvaluator::imageSums(const cv::Mat& gt_m,
+                                                    const cv::Mat& pred_m) const {
   checkImages(gt_m, pred_m, "DepthEvaluator::add");
-  std::vector<Sums> image(bins_.size());
-  std::vector<std::size_t> pixels(bins_.size(), 0);
+  ImageSums image{std::vector<Sums>(bins_.size()), std::vector<std::size_t>(bins_.size(), 0),
+                  std::vector<std::size_t>(bins_.size(), 0)};
   for (int v = 0; v < gt_m.rows; ++v) {
     const float* gt = gt_m.ptr<float>(v);
     const float* pred = pred_m.ptr<float>(v);
@@ -80,24 +81,36 @@ void DepthEvaluator::add(const cv::Mat& gt_m, const cv::Mat& pred_m) {
       if (!valid(gt[u])) continue;
       const int k = binOf(config_.bin_edges_m, gt[u]);
       if (k < 0) continue;
-      Bin& bin = bins_[static_cast<std::size_t>(k)];
-      ++bin.gt_pixels;
+      const auto bin = static_cast<std::size_t>(k);
+      ++image.gt_pixels[bin];
       if (!valid(pred[u])) continue;
       const double e = static_cast<double>(gt[u]) - pred[u];
       const double ie = 1000.0 / gt[u] - 1000.0 / pred[u];  // 1/km
-      Sums& s = image[static_cast<std::size_t>(k)];
+      Sums& s = image.sums[bin];
       s.abs += std::abs(e);
       s.sq += e * e;
       s.inv_abs += std::abs(ie);
       s.inv_sq += ie * ie;
-      ++pixels[static_cast<std::size_t>(k)];
+      ++image.pixels[bin];
     }
   }
+  return image;
+}
+
+void DepthEvaluator::add(const cv::Mat& gt_m, const cv::Mat& pred_m) {
+  add(imageSums(gt_m, pred_m));
+}
+
+void DepthEvaluator::add(const ImageSums& image) {
+  if (image.sums.size() != bins_.size() || image.pixels.size() != bins_.size() ||
+      image.gt_pixels.size() != bins_.size())
+    throw std::invalid_argument("DepthEvaluator::add: image sums of another number of bins");
   for (std::size_t k = 0; k < bins_.size(); ++k) {
-    if (pixels[k] == 0) continue;
     Bin& bin = bins_[k];
-    const Sums& s = image[k];
-    const auto n = static_cast<double>(pixels[k]);
+    bin.gt_pixels += image.gt_pixels[k];
+    if (image.pixels[k] == 0) continue;
+    const Sums& s = image.sums[k];
+    const auto n = static_cast<double>(image.pixels[k]);
     bin.pooled.abs += s.abs;
     bin.pooled.sq += s.sq;
     bin.pooled.inv_abs += s.inv_abs;
@@ -106,7 +119,7 @@ void DepthEvaluator::add(const cv::Mat& gt_m, const cv::Mat& pred_m) {
     bin.image_means.sq += std::sqrt(s.sq / n);
     bin.image_means.inv_abs += s.inv_abs / n;
     bin.image_means.inv_sq += std::sqrt(s.inv_sq / n);
-    bin.pixels += pixels[k];
+    bin.pixels += image.pixels[k];
     ++bin.images;
   }
   ++images_added_;

@@ -47,8 +47,21 @@ class DepthEvaluator {
 
   // gt_m, pred_m: CV_32FC1 metres of one image, 0 (or <= 0, non-finite) = no value. Ground
   // truth at or beyond the last edge is not counted. Throws std::invalid_argument on another
-  // type or differing sizes.
+  // type or differing sizes. add(gt, pred) = add(imageSums(gt, pred)).
   void add(const cv::Mat& gt_m, const cv::Mat& pred_m);
+
+  struct Sums {  // of per-pixel errors in m and 1/km
+    double abs = 0, sq = 0, inv_abs = 0, inv_sq = 0;
+  };
+  // One image's counts and error sums per bin. Computed apart (from several threads at once)
+  // and added in a fixed order, images give the same figures as add(gt, pred) in that order.
+  struct ImageSums {
+    std::vector<Sums> sums;
+    std::vector<std::size_t> pixels, gt_pixels;
+  };
+  ImageSums imageSums(const cv::Mat& gt_m, const cv::Mat& pred_m) const;
+  // Throws std::invalid_argument when `image` has another number of bins.
+  void add(const ImageSums& image);
 
   // One entry per bin, averaged as configured / as asked.
   std::vector<DepthBinMetrics> result() const { return result(config_.averaging); }
@@ -56,9 +69,6 @@ class DepthEvaluator {
   int imagesAdded() const { return images_added_; }
 
  private:
-  struct Sums {  // of per-pixel errors in m and 1/km
-    double abs = 0, sq = 0, inv_abs = 0, inv_sq = 0;
-  };
   struct Bin {
     Sums pooled;       // over all compared pixels
     Sums image_means;  // sums over images of each image's MAE, RMSE, iMAE, iRMSE

@@ -156,12 +156,12 @@ class BufferPool {
   std::vector<std::unique_ptr<FrameBuffers>> free_;
 };
 
-// The dense frame's point counts by range and per camera the dense and raw depth maps (and the
-// truth, when present).
+// The dense frame's point counts by range and, per camera with ground truth, the dense and raw
+// depth maps' error sums.
 struct FrameProducts {
   std::size_t dense_points = 0, raw_points = 0;
   eval::DensityAccumulator density;
-  std::vector<cv::Mat> dense_depth, raw_depth, gt_depth;
+  std::vector<eval::DepthEvaluator::ImageSums> dense_depth, raw_depth;
 };
 
 }  // namespace
@@ -237,9 +237,8 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
       io::writeDepthPng(out / "dense" / ("depth_" + camera.name) / (name + ".png"), depth);
       const auto gt = seq.depth(c, i);
       if (!gt) continue;
-      p.gt_depth.push_back(*gt);
-      p.dense_depth.push_back(depth);
-      p.raw_depth.push_back(densify::projectDepth(*scan, camera));
+      p.dense_depth.push_back(dense_eval.imageSums(*gt, depth));
+      p.raw_depth.push_back(raw_eval.imageSums(*gt, densify::projectDepth(*scan, camera)));
     }
     p.dense_points = d.points.size();
     p.raw_points = scan->size();
@@ -260,9 +259,9 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
       r.dense_points += p.dense_points;
       r.raw_points += p.raw_points;
       density.merge(p.density);
-      for (std::size_t k = 0; k < p.gt_depth.size(); ++k) {
-        dense_eval.add(p.gt_depth[k], p.dense_depth[k]);
-        raw_eval.add(p.gt_depth[k], p.raw_depth[k]);
+      for (std::size_t k = 0; k < p.dense_depth.size(); ++k) {
+        dense_eval.add(p.dense_depth[k]);
+        raw_eval.add(p.raw_depth[k]);
       }
     }
   }

@@ -19,6 +19,9 @@ if [ -z "$drive" ]; then
   [ -d "$drive" ] || "$U" simulate --frames "$frames" --seed 1 --out "$drive" > /dev/null 2>&1
 fi
 printf 'densify:\n  write_scans: false\n' > "$work/config.yaml"
+# The previous run's folder goes first: with it in place, `--overwrite` would delete it at the
+# end of the timed run (300 MB of files per 100 frames), which is not the pipeline's work.
+rm -rf "$work/run"
 /usr/bin/time -v "$U" run --input "$drive" --out "$work/run" --overwrite --config "$work/config.yaml" "$@" \
   > "$work/stdout.txt" 2> "$work/time.txt"
 python3 - "$work" <<'PY'

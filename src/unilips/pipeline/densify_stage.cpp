@@ -1,6 +1,7 @@
 #include "unilips/pipeline/densify_stage.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
 #include <cmath>
@@ -123,9 +124,10 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
 }
 
 // A frame's working memory, taken from a pool for the frame's task and given back after it:
-// the buffers (tens of MB) are reused from frame to frame of a batch instead of faulted in
-// afresh, and freed after each batch, so that buffers grown for the largest frame of a long drive
-// are not held for all the others (1000 frames: 1279 MB peak when kept for the whole stage). A
+// the buffers (tens of MB) are reused from frame to frame instead of faulted in afresh, and the
+// free ones are dropped every 8 frames, so that buffers grown for the largest frame of a long
+// drive are not held for all the others (1000 frames: 1279 MB peak when kept for the whole
+// stage). A
 // pool, not thread-local storage: a thread waiting inside a frame's nested parallel loop may run
 // another frame.
 struct FrameBuffers {
@@ -246,25 +248,38 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     p.density.addPoints(d.points, *scan);
     pool.giveBack(std::move(buffers));
   };
-  // Frames in parallel batches; the scores are added in frame order (deterministic).
-  constexpr std::size_t kBatch = 8;
-  for (std::size_t b = 0; b < n; b += kBatch) {
-    if (progress) progress("densify", static_cast<int>(b), static_cast<int>(n));
-    const std::size_t e = std::min(n, b + kBatch);
-    std::vector<FrameProducts> products(e - b);
-    tbb::parallel_for(b, e, [&](std::size_t i) { frame(i, products[i - b]); });
-    pool.clear();
-    for (std::size_t i = b; i < e; ++i) {
-      FrameProducts& p = products[i - b];
-      r.dense_points += p.dense_points;
-      r.raw_points += p.raw_points;
-      density.merge(p.density);
-      for (std::size_t k = 0; k < p.dense_depth.size(); ++k) {
-        dense_eval.add(p.dense_depth[k]);
-        raw_eval.add(p.raw_depth[k]);
-      }
+  // Frames stream through a pipeline: up to kInFlight in parallel, their scores added in frame
+  // order (deterministic) as each one is done, so no core waits for a batch's slowest frame.
+  // The pool is emptied every kPoolFrames frames, as after a batch before.
+  constexpr std::size_t kInFlight = 4, kPoolFrames = 8;
+  std::vector<FrameProducts> slots(kInFlight);  // frame i's products: slot i % kInFlight
+  std::size_t next = 0;
+  const auto nextFrame = [&](tbb::flow_control& fc) -> std::size_t {
+    if (next == n) fc.stop();
+    return next < n ? next++ : 0;
+  };
+  const auto makeFrame = [&](std::size_t i) {
+    slots[i % kInFlight] = FrameProducts();
+    frame(i, slots[i % kInFlight]);
+    return i;
+  };
+  const auto addFrame = [&](std::size_t i) {
+    FrameProducts p = std::move(slots[i % kInFlight]);
+    r.dense_points += p.dense_points;
+    r.raw_points += p.raw_points;
+    density.merge(p.density);
+    for (std::size_t k = 0; k < p.dense_depth.size(); ++k) {
+      dense_eval.add(p.dense_depth[k]);
+      raw_eval.add(p.raw_depth[k]);
     }
-  }
+    if ((i + 1) % kPoolFrames == 0) pool.clear();
+    if (progress) progress("densify", static_cast<int>(i + 1), static_cast<int>(n));
+  };
+  using tbb::filter_mode;
+  tbb::parallel_pipeline(
+      kInFlight, tbb::make_filter<void, std::size_t>(filter_mode::serial_in_order, nextFrame) &
+                     tbb::make_filter<std::size_t, std::size_t>(filter_mode::parallel, makeFrame) &
+                     tbb::make_filter<std::size_t, void>(filter_mode::serial_in_order, addFrame));
   if (progress) progress("densify", static_cast<int>(n), static_cast<int>(n));
   r.density_ratio = density.ratio();
   std::size_t dense_all = 0, raw_all = 0;

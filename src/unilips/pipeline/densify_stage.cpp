@@ -1,7 +1,6 @@
 #include "unilips/pipeline/densify_stage.hpp"
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 #include "unilips/io/image_png.hpp"
 #include "unilips/io/kitti_bin.hpp"
 #include "unilips/outputs/densify/depth_map.hpp"
+#include "unilips/pipeline/frame_stream.hpp"
 #include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/timing.hpp"
 
@@ -248,20 +248,13 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     p.density.addPoints(d.points, *scan);
     pool.giveBack(std::move(buffers));
   };
-  // Frames stream through a pipeline: up to kInFlight in parallel, their scores added in frame
-  // order (deterministic) as each one is done, so no core waits for a batch's slowest frame.
-  // The pool is emptied every kPoolFrames frames, as after a batch before.
+  // Frames stream through a pipeline (frame_stream.hpp), their scores added in frame order
+  // (deterministic). The pool is emptied every kPoolFrames frames.
   constexpr std::size_t kInFlight = 4, kPoolFrames = 8;
   std::vector<FrameProducts> slots(kInFlight);  // frame i's products: slot i % kInFlight
-  std::size_t next = 0;
-  const auto nextFrame = [&](tbb::flow_control& fc) -> std::size_t {
-    if (next == n) fc.stop();
-    return next < n ? next++ : 0;
-  };
   const auto makeFrame = [&](std::size_t i) {
     slots[i % kInFlight] = FrameProducts();
     frame(i, slots[i % kInFlight]);
-    return i;
   };
   const auto addFrame = [&](std::size_t i) {
     FrameProducts p = std::move(slots[i % kInFlight]);
@@ -275,11 +268,7 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     if ((i + 1) % kPoolFrames == 0) pool.clear();
     if (progress) progress("densify", static_cast<int>(i + 1), static_cast<int>(n));
   };
-  using tbb::filter_mode;
-  tbb::parallel_pipeline(
-      kInFlight, tbb::make_filter<void, std::size_t>(filter_mode::serial_in_order, nextFrame) &
-                     tbb::make_filter<std::size_t, std::size_t>(filter_mode::parallel, makeFrame) &
-                     tbb::make_filter<std::size_t, void>(filter_mode::serial_in_order, addFrame));
+  streamFrames(n, kInFlight, makeFrame, addFrame);
   if (progress) progress("densify", static_cast<int>(n), static_cast<int>(n));
   r.density_ratio = density.ratio();
   std::size_t dense_all = 0, raw_all = 0;

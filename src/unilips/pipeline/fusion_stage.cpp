@@ -1,6 +1,5 @@
 #include "unilips/pipeline/fusion_stage.hpp"
 
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include "unilips/fusion/map_index.hpp"
 #include "unilips/fusion/short_lived.hpp"
 #include "unilips/pipeline/frame_file.hpp"
+#include "unilips/pipeline/frame_stream.hpp"
 #include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
@@ -78,18 +78,16 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   const std::size_t n = scans.size();
   r.has_semantics = image.ran;
   const fusion::MapIndex index(map.points);
-  constexpr std::size_t kBatch = 8;  // frames per parallel batch (progress between batches)
-  // perFrame(i) in parallel over batches of frames; afterBatch(b, e) then, in frame order.
-  const auto inBatches = [&](const char* stage, const auto& perFrame, const auto& afterBatch) {
-    for (std::size_t b = 0; b < n; b += kBatch) {
-      if (progress) progress(stage, static_cast<int>(b), static_cast<int>(n));
-      const std::size_t e = std::min(n, b + kBatch);
-      tbb::parallel_for(b, e, perFrame);
-      afterBatch(b, e);
-    }
-    if (progress) progress(stage, static_cast<int>(n), static_cast<int>(n));
+  constexpr std::size_t kInFlight = 4;  // frames at once (frame_stream.hpp)
+  // perFrame(i) for every frame, in parallel; afterFrame(i) then, in frame order.
+  const auto inOrder = [&](const char* stage, const auto& perFrame, const auto& afterFrame) {
+    if (progress) progress(stage, 0, static_cast<int>(n));
+    streamFrames(n, kInFlight, perFrame, [&](std::size_t i) {
+      afterFrame(i);
+      if (progress) progress(stage, static_cast<int>(i + 1), static_cast<int>(n));
+    });
   };
-  const auto nothingAfter = [](std::size_t, std::size_t) {};
+  const auto nothingAfter = [](std::size_t) {};
 
   // Every scan point's nearest point of M, found once for the accumulation, f_IWU and the
   // per-scan outputs (each takes the match within its own radius; counted in the IWU time).
@@ -103,7 +101,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   tbb::task_arena arena(config.iwu.num_threads > 0 ? config.iwu.num_threads
                                                    : tbb::task_arena::automatic);
   arena.execute([&] {
-    inBatches(
+    inOrder(
         "matching",
         [&](std::size_t i) {
           matches.put(
@@ -184,12 +182,14 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   }
   r.labels.resize(n);
   r.moving.resize(n);
-  // The batch's outputs, until they are scored and stored.
+  // A frame's outputs, until they are scored and stored.
   struct FrameOut {
     std::vector<uint16_t> propagated, labels;
     std::vector<uint8_t> moving;
+    decltype(seq.labels(0)) gt;    // the truth, when the log has it
+    std::vector<uint8_t> in_view;  // with the truth and semantics: the lifting's view flags
   };
-  std::vector<FrameOut> batch(kBatch);
+  std::vector<FrameOut> slots(kInFlight);  // frame i's: slot i % kInFlight
   // Frames are independent: in parallel (the map index is read-only).
   const auto frameOutputs = [&](std::size_t i) {
     const auto scan = scans.scan(i);
@@ -198,7 +198,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
         *scan, poses[i], index, matches.get(i), r.in_refined, from_map ? &r.map_labels : nullptr,
         from_map ? lifted : no_labels, config.semantics, config.moving.no_correspondence_m);
     matches.release(i);
-    FrameOut& o = batch[i % kBatch];
+    FrameOut& o = slots[i % kInFlight];
     if (from_map) {  // per-scan semantics: off the propagated map M and off M_refined
       o.propagated = std::move(read.propagated);
       o.labels = std::move(read.refined);
@@ -210,27 +210,26 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     }
     o.moving = outputs::movingFromCandidates(*scan, read.candidate, config.moving);
     outputs::labelMovingPoints(*scan, o.moving, o.labels, config.moving);
+    // The truth is read here too, in parallel; a skipped frame (no points) is not checked.
+    o.gt = o.moving.empty() ? std::nullopt : seq.labels(i);
+    if (o.gt && o.gt->size() != o.moving.size()) o.gt.reset();
+    o.in_view = o.gt && r.has_semantics ? image.in_view.get(i) : std::vector<uint8_t>{};
   };
-  // Scored in frame order after each batch, then stored (the propagated labels are not kept).
-  const auto scoreBatch = [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      FrameOut o = std::move(batch[i % kBatch]);
-      const std::size_t points = o.moving.size();                 // one flag per scan point
-      const auto gt = points > 0 ? seq.labels(i) : std::nullopt;  // skipped frame: unchecked
-      if (gt && gt->size() == points) {
-        r.has_scores = true;
-        if (r.has_semantics) {
-          const std::vector<uint8_t> in_view = image.in_view.get(i);
-          score(o.propagated, *gt, in_view, r.propagated_all, r.propagated_in_view);
-          score(o.labels, *gt, in_view, r.final_all, r.final_in_view);
-        }
-        r.mos.addFlags(o.moving, *gt);
+  // Scored in frame order, then stored (the propagated labels are not kept).
+  const auto scoreFrame = [&](std::size_t i) {
+    FrameOut o = std::move(slots[i % kInFlight]);
+    if (o.gt) {
+      r.has_scores = true;
+      if (r.has_semantics) {
+        score(o.propagated, *o.gt, o.in_view, r.propagated_all, r.propagated_in_view);
+        score(o.labels, *o.gt, o.in_view, r.final_all, r.final_in_view);
       }
-      r.labels.set(i, std::move(o.labels));
-      r.moving.set(i, std::move(o.moving));
+      r.mos.addFlags(o.moving, *o.gt);
     }
+    r.labels.set(i, std::move(o.labels));
+    r.moving.set(i, std::move(o.moving));
   };
-  inBatches("outputs", frameOutputs, scoreBatch);
+  inOrder("outputs", frameOutputs, scoreFrame);
   r.outputs_s = secondsSince(t0);
   std::vector<Eigen::Vector3f> refined_points;
   refined_points.reserve(r.refined_points);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <array>
+#include <map>
 #include <random>
 
 #include "unilips/core/voxel_hash_map.hpp"
@@ -13,8 +15,8 @@ TEST(VoxelHashMap, BucketsAndCaps) {
   map.add(Eigen::Vector3f(5.5f, 0.5f, 0.5f));
   EXPECT_EQ(map.numVoxels(), 2u);
   EXPECT_EQ(map.points().size(), 4u);  // 3 kept in the first voxel + 1
-  ASSERT_NE(map.pointsIn(Voxel(0, 0, 0)), nullptr);
-  EXPECT_EQ(map.pointsIn(Voxel(0, 0, 0))->size(), 3u);
+  EXPECT_EQ(map.pointsIn(Voxel(0, 0, 0)).size(), 3u);
+  EXPECT_TRUE(map.pointsIn(Voxel(1, 0, 0)).empty());
 }
 
 TEST(VoxelHashMap, NearestAndRemoval) {
@@ -52,6 +54,63 @@ TEST(VoxelHashMap, NearestMatchesBruteForceOverNeighbourVoxels) {
     ASSERT_TRUE(map.nearest(q, found, d));
     EXPECT_NEAR(d, best, 1e-5);
   }
+}
+
+// Removal shifts entries back inside the open-addressing table: after many rounds of adds and
+// removals around a moving origin (the odometry's use), every voxel left holds exactly the
+// points a plain std::map of voxels holds, in the same order, and removed ones hold none.
+TEST(VoxelHashMap, AddsAndRemovalsMatchAReferenceMap) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-30.f, 30.f);
+  VoxelHashMap map(1.0, 4);
+  std::map<std::array<int, 3>, std::vector<Eigen::Vector3f>> ref;
+  const auto key = [&](const Eigen::Vector3f& p) {
+    const Voxel v = map.voxelOf(p);
+    return std::array<int, 3>{v.x(), v.y(), v.z()};
+  };
+  for (int round = 0; round < 40; ++round) {
+    const Eigen::Vector3f origin(2.f * round, 0.5f * round, 0.f);
+    for (int i = 0; i < 2000; ++i) {
+      const Eigen::Vector3f p = origin + Eigen::Vector3f(u(rng), u(rng), 0.1f * u(rng));
+      map.add(p);
+      auto& bucket = ref[key(p)];
+      if (bucket.size() < 4) bucket.push_back(p);
+    }
+    map.removeFarFrom(origin, 25.0);
+    for (auto it = ref.begin(); it != ref.end();)
+      it = (it->second.front() - origin).squaredNorm() > 625.0 ? ref.erase(it) : std::next(it);
+    ASSERT_EQ(map.numVoxels(), ref.size()) << round;
+  }
+  std::size_t stored = 0;
+  for (const auto& [k, pts] : ref) {
+    const auto got = map.pointsIn(Voxel(k[0], k[1], k[2]));
+    ASSERT_EQ(std::vector<Eigen::Vector3f>(got.begin(), got.end()), pts);
+    stored += pts.size();
+  }
+  EXPECT_EQ(map.points().size(), stored);
+  EXPECT_TRUE(map.pointsIn(Voxel(0, 0, 0)).empty());  // far behind the last origin
+  map.clear();
+  EXPECT_EQ(map.numVoxels(), 0u);
+  EXPECT_TRUE(map.points().empty());
+}
+
+// The first point of each voxel, in input order, as a std::map of the voxels seen gives; with
+// negative and far coordinates and more voxels than the table first holds.
+TEST(VoxelDownsample, FirstPointPerVoxelInInputOrder) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-50.f, 50.f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 60000; ++i) pts.emplace_back(u(rng), u(rng), 0.05f * u(rng));
+  for (int i = 0; i < 100; ++i) pts.emplace_back(1e6f + i, -2e6f, 3e4f);  // beyond 2^20 voxels
+  const VoxelHashMap grid(0.5);
+  std::map<std::array<int, 3>, bool> seen;
+  std::vector<Eigen::Vector3f> expected;
+  for (const auto& p : pts) {
+    const Voxel v = grid.voxelOf(p);
+    if (seen.emplace(std::array<int, 3>{v.x(), v.y(), v.z()}, true).second) expected.push_back(p);
+  }
+  EXPECT_EQ(voxelDownsample(pts, 0.5), expected);
+  EXPECT_TRUE(voxelDownsample({}, 0.5).empty());
 }
 
 // Big arrays on the huge-page allocator hold their values, small ones too, and grow like any

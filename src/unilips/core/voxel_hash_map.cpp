@@ -7,14 +7,33 @@
 #include <limits>
 #include <new>
 #include <stdexcept>
+#include <utility>
+
+#include "unilips/core/hash.hpp"
 
 namespace unilips::core {
+
+namespace {
+
+constexpr std::size_t kInitialSlots = 64;
+
+// Hash of a voxel for the power-of-two tables: the coordinates folded into one word (overlaps
+// only cost a collision, the full key is compared), then spread by the splitmix finaliser.
+inline uint64_t voxelHash(const Voxel& v) {
+  const auto x = static_cast<uint64_t>(static_cast<uint32_t>(v.x()));
+  const auto y = static_cast<uint64_t>(static_cast<uint32_t>(v.y()));
+  const auto z = static_cast<uint64_t>(static_cast<uint32_t>(v.z()));
+  return mixBits((x << 42) ^ (y << 21) ^ z);
+}
+
+}  // namespace
 
 VoxelHashMap::VoxelHashMap(double voxel_size_m, std::size_t max_points_per_voxel)
     : voxel_size_m_(voxel_size_m), max_points_(max_points_per_voxel) {
   if (!(voxel_size_m > 0) || max_points_per_voxel == 0)
     throw std::invalid_argument(
         "VoxelHashMap: the voxel size and points per voxel must be positive");
+  clear();
 }
 
 Voxel VoxelHashMap::voxelOf(const Eigen::Vector3f& p) const {
@@ -23,8 +42,59 @@ Voxel VoxelHashMap::voxelOf(const Eigen::Vector3f& p) const {
                static_cast<int>(std::floor(p.z() / voxel_size_m_)));
 }
 
+void VoxelHashMap::clear() {
+  slots_.clear();
+  slots_.resize(kInitialSlots);
+  mask_ = kInitialSlots - 1;
+  size_ = 0;
+}
+
+std::size_t VoxelHashMap::home(const Voxel& v) const {
+  return voxelHash(v) & mask_;
+}
+
+VoxelHashMap::Slot& VoxelHashMap::slotFor(const Voxel& v) {
+  if (2 * (size_ + 1) > slots_.size()) grow();
+  for (std::size_t h = home(v);; h = (h + 1) & mask_) {
+    Slot& s = slots_[h];
+    if (s.points.empty()) {
+      s.key = v;
+      ++size_;
+      return s;
+    }
+    if (s.key == v) return s;
+  }
+}
+
+void VoxelHashMap::grow() {
+  std::vector<Slot> old(2 * slots_.size());
+  old.swap(slots_);
+  mask_ = slots_.size() - 1;
+  for (Slot& s : old) {
+    if (s.points.empty()) continue;
+    std::size_t h = home(s.key);
+    while (!slots_[h].points.empty()) h = (h + 1) & mask_;
+    slots_[h] = std::move(s);
+  }
+}
+
+// Backward-shift deletion: the entries after the hole that probed past it move into it, so
+// probes never need tombstones. Entries only move towards the hole, into slots at or after it
+// (cyclically).
+void VoxelHashMap::erase(std::size_t i) {
+  for (std::size_t j = (i + 1) & mask_; !slots_[j].points.empty(); j = (j + 1) & mask_) {
+    const std::size_t k = home(slots_[j].key);
+    // The entry at j stays when its home lies cyclically in (i, j].
+    if (i <= j ? (i < k && k <= j) : (i < k || k <= j)) continue;
+    std::swap(slots_[i], slots_[j]);
+    i = j;
+  }
+  std::vector<Eigen::Vector3f>().swap(slots_[i].points);  // frees the slot and its memory
+  --size_;
+}
+
 void VoxelHashMap::add(const Eigen::Vector3f& p) {
-  auto& bucket = map_[voxelOf(p)];
+  auto& bucket = slotFor(voxelOf(p)).points;
   if (bucket.size() < max_points_) bucket.push_back(p);
 }
 
@@ -34,24 +104,31 @@ void VoxelHashMap::add(const std::vector<Eigen::Vector3f>& points) {
 
 void VoxelHashMap::removeFarFrom(const Eigen::Vector3f& origin, double max_distance_m) {
   const double max_sq = max_distance_m * max_distance_m;
-  for (auto it = map_.begin(); it != map_.end();) {
-    if ((it->second.front() - origin).squaredNorm() > max_sq)
-      it = map_.erase(it);
+  // After an erase slot i holds an entry shifted back from later on (or nothing): look again.
+  // An entry shifted across the table's end into slot i was checked already; checking it twice
+  // gives the same answer.
+  for (std::size_t i = 0; i < slots_.size();) {
+    const auto& pts = slots_[i].points;
+    if (!pts.empty() && (pts.front() - origin).squaredNorm() > max_sq)
+      erase(i);
     else
-      ++it;
+      ++i;
   }
 }
 
 std::vector<Eigen::Vector3f> VoxelHashMap::points() const {
   std::vector<Eigen::Vector3f> out;
-  out.reserve(map_.size() * max_points_ / 2);
-  for (const auto& [voxel, bucket] : map_) out.insert(out.end(), bucket.begin(), bucket.end());
+  out.reserve(size_ * max_points_ / 2);
+  for (const Slot& s : slots_) out.insert(out.end(), s.points.begin(), s.points.end());
   return out;
 }
 
-const std::vector<Eigen::Vector3f>* VoxelHashMap::pointsIn(const Voxel& v) const {
-  const auto it = map_.find(v);
-  return it == map_.end() ? nullptr : &it->second;
+std::span<const Eigen::Vector3f> VoxelHashMap::pointsIn(const Voxel& v) const {
+  for (std::size_t h = home(v);; h = (h + 1) & mask_) {
+    const Slot& s = slots_[h];
+    if (s.points.empty()) return {};
+    if (s.key == v) return s.points;
+  }
 }
 
 bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
@@ -69,9 +146,7 @@ bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
       gap += g * g;
     }
     if (gap >= best) return;
-    const auto* bucket = pointsIn(c + offset);
-    if (!bucket) return;
-    for (const auto& p : *bucket) {
+    for (const auto& p : pointsIn(c + offset)) {
       const float d = (p - q).squaredNorm();
       if (d < best) {
         best = d;
@@ -115,13 +190,39 @@ void freeHuge(void* p, std::size_t bytes) {
 
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
                                              double voxel_m) {
-  std::unordered_map<Voxel, std::size_t, VoxelHash> seen;
-  seen.reserve(points.size());
+  // A flat set of the voxels met so far (linear probing, at most half full). Sized for a
+  // quarter of the points being new voxels and grown when more are; std::unordered_map with
+  // reserve(points.size()) cleared and chased a node per point.
+  struct Key {
+    Voxel v;
+    bool used;
+  };
+  std::size_t cap = kInitialSlots;
+  while (cap < points.size() / 2) cap *= 2;
+  std::vector<Key> set(cap, Key{Voxel::Zero(), false});
+  std::size_t mask = cap - 1;
   std::vector<Eigen::Vector3f> out;
   out.reserve(points.size() / 4);
   const VoxelHashMap grid(voxel_m);
-  for (const auto& p : points)
-    if (seen.emplace(grid.voxelOf(p), out.size()).second) out.push_back(p);
+  for (const auto& p : points) {
+    if (2 * (out.size() + 1) > set.size()) {
+      std::vector<Key> old(2 * set.size(), Key{Voxel::Zero(), false});
+      old.swap(set);
+      mask = set.size() - 1;
+      for (const Key& k : old) {
+        if (!k.used) continue;
+        std::size_t h = voxelHash(k.v) & mask;
+        while (set[h].used) h = (h + 1) & mask;
+        set[h] = k;
+      }
+    }
+    const Voxel v = grid.voxelOf(p);
+    std::size_t h = voxelHash(v) & mask;
+    while (set[h].used && set[h].v != v) h = (h + 1) & mask;
+    if (set[h].used) continue;
+    set[h] = Key{v, true};
+    out.push_back(p);
+  }
   return out;
 }
 

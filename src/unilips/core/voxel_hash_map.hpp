@@ -4,7 +4,8 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
+#include <span>
+#include <unordered_map>  // VoxelHash serves std::unordered_map users elsewhere
 #include <vector>
 
 namespace unilips::core {
@@ -20,6 +21,12 @@ struct VoxelHash {
   }
 };
 
+// Open addressing with linear probing on a power-of-two table kept at most half full, the
+// full voxel coordinates as key (no packing, so no two voxels can share a key): a look-up costs
+// one cache line of the table and one of the voxel's points, where std::unordered_map chased a
+// bucket, a node and then the points (nearest() is the hot loop of the ICP). Iteration order
+// (points()) is the table's, which no result depends on; the points of a voxel keep their
+// insertion order, so nearest() breaks ties as before.
 class VoxelHashMap {
  public:
   // Throws std::invalid_argument unless voxel_size_m > 0 and max_points_per_voxel > 0.
@@ -28,21 +35,33 @@ class VoxelHashMap {
   Voxel voxelOf(const Eigen::Vector3f& p) const;
   void add(const std::vector<Eigen::Vector3f>& points);
   void add(const Eigen::Vector3f& p);
-  void clear() { map_.clear(); }
+  void clear();
   // Drops voxels whose first point is farther than max_distance_m from origin.
   void removeFarFrom(const Eigen::Vector3f& origin, double max_distance_m);
 
-  std::size_t numVoxels() const { return map_.size(); }
+  std::size_t numVoxels() const { return size_; }
   std::vector<Eigen::Vector3f> points() const;
-  const std::vector<Eigen::Vector3f>* pointsIn(const Voxel& v) const;
+  // The points of voxel v, in insertion order; empty when v holds none.
+  std::span<const Eigen::Vector3f> pointsIn(const Voxel& v) const;
   // Nearest stored point within the 27 voxels around q; returns false when none.
   bool nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out, double& distance_m) const;
   double voxelSize() const { return voxel_size_m_; }
 
  private:
+  struct Slot {
+    Voxel key = Voxel::Zero();
+    std::vector<Eigen::Vector3f> points;  // empty = free slot (a stored voxel holds >= 1)
+  };
+  std::size_t home(const Voxel& v) const;
+  Slot& slotFor(const Voxel& v);  // the voxel's slot, a free one taken when absent
+  void erase(std::size_t slot);
+  void grow();
+
   double voxel_size_m_;
   std::size_t max_points_;
-  std::unordered_map<Voxel, std::vector<Eigen::Vector3f>, VoxelHash> map_;
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
+  std::size_t mask_ = 0;
 };
 
 }  // namespace unilips::core

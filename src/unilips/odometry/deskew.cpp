@@ -15,9 +15,21 @@ std::vector<Eigen::Vector3f> deskew(const core::PointCloud& cloud, const Eigen::
   if (!cloud.hasTime() || period_s <= 0) return out;
   const core::Vector6d xi = core::logSE3(delta);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), 4096), [&](const auto& r) {
+    // The points of one firing (a column of the sweep) share their time stamp and come one
+    // after the other: the transform of the last time is kept and reused, which saves the
+    // exponential (sin, cos and two 3x3 products) for all but one point of a column. The
+    // transform is a function of the time alone, so the result is the same bit for bit.
+    double t_last = 0;
+    Eigen::Isometry3d T_last = Eigen::Isometry3d::Identity();
+    bool have_last = false;
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const double s = (cloud.time_s[i] - t_ref_s) / period_s;
-      out[i] = (core::expSE3(s * xi) * cloud.xyz[i].cast<double>()).cast<float>();
+      const double t = cloud.time_s[i];
+      if (!have_last || t != t_last) {
+        T_last = core::expSE3((t - t_ref_s) / period_s * xi);
+        t_last = t;
+        have_last = true;
+      }
+      out[i] = (T_last * cloud.xyz[i].cast<double>()).cast<float>();
     }
   });
   return out;

@@ -1,7 +1,8 @@
 #pragma once
 // The LiDAR branch over a sequence (§3.1): f_pose odometry, then f_mos initial moving flags on
-// scans deskewed with the odometry's own velocity. Scans are read frame by frame; only the
-// f_mos window (2 * window + 1 scans) is held in memory.
+// scans deskewed with the odometry's own velocity. Scans are read frame by frame, once; held in
+// memory are the f_mos window (2 * window + 1 scans) and at most 12 scans that the odometry has
+// handed on and f_mos has not taken yet.
 //
 // Odd input: without an IMU (or where its samples do not cover a sweep, with a warning) the
 // constant-velocity model alone is used; a scan that cannot be read or is empty is skipped with
@@ -31,7 +32,10 @@ struct LidarBranchResult {
   std::vector<std::vector<uint8_t>> moving;  // f_mos flag per point of every scan
   std::vector<std::vector<Eigen::Vector3f>> deskewed;  // scans at their frame time (if kept)
   int frames_with_imu = 0;                             // frames whose deskew/prior used the IMU
-  double odometry_s = 0, mos_s = 0;                    // wall time
+  // Wall time, s. runLidarBranch runs f_mos beside the odometry (its own thread, a few frames
+  // behind): odometry_s is the time until the odometry finished, mos_s the time f_mos took
+  // after that; together they are the branch's wall time.
+  double odometry_s = 0, mos_s = 0;
 };
 
 // Sweep timing of frame i: start (s, log clock), duration and the pose time within the sweep.
@@ -53,7 +57,11 @@ std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
                                          const dynamics::MosConfig& config,
                                          const Progress& progress = {}, const ScanSink& sink = {});
 
-// keep_scans: fill result.deskewed (all scans in memory); sink: or hand each scan over.
+// runOdometry, then runMos, with the same results, but side by side: f_mos (on its own thread)
+// takes scan i once the pose of frame i + 1 is final, so each of the two fills the cores the
+// other leaves idle. keep_scans: fill result.deskewed (all scans in memory); sink: or hand each
+// scan over. progress and sink may be called from the f_mos thread (never two calls at once).
+// The first error of either thread is rethrown here, once both stopped.
 LidarBranchResult runLidarBranch(const io::Sequence& seq, const LidarBranchConfig& config,
                                  const Progress& progress = {}, bool keep_scans = false,
                                  const ScanSink& sink = {});

@@ -46,10 +46,13 @@ std::vector<uint8_t> groundPoints(const std::vector<Eigen::Vector3f>& pts,
 }
 
 // The tested (non-ground) map points grouped by square tiles of the ground plane, each with the
-// bounding box of its points, so that a scan skips the tiles beyond its range band.
+// bounding box of its points, so that a scan skips the tiles beyond its range band. The points
+// are copied in tile order (12 bytes a point): a scan then reads them in a stream, where reading
+// them through their indices missed the cache on most points.
 struct Tiles {
   static constexpr double kSize = 8.0;  // tile edge, m
   std::vector<uint32_t> point;          // point indices, tile after tile
+  std::vector<Eigen::Vector3f> xyz;     // their positions, m (world), same order
   std::vector<uint32_t> begin;          // per tile: first entry in `point`; one extra = size
   std::vector<Eigen::AlignedBox3d> box;
 };
@@ -65,12 +68,15 @@ Tiles tilesOf(const std::vector<Eigen::Vector3f>& pts, const std::vector<uint8_t
   }
   std::sort(keyed.begin(), keyed.end());
   Tiles t;
+  t.point.reserve(keyed.size());
+  t.xyz.reserve(keyed.size());
   for (std::size_t k = 0; k < keyed.size(); ++k) {
     if (k == 0 || keyed[k].first != keyed[k - 1].first) {
       t.begin.push_back(static_cast<uint32_t>(k));
       t.box.emplace_back();
     }
     t.point.push_back(keyed[k].second);
+    t.xyz.push_back(pts[keyed[k].second]);
     t.box.back().extend(pts[keyed[k].second].cast<double>());
   }
   t.begin.push_back(static_cast<uint32_t>(keyed.size()));
@@ -87,7 +93,7 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
   if (n == 0 || scans.size() == 0) return result;
   const std::vector<uint8_t> ground = groundPoints(map.points, c);
   const Tiles tiles = tilesOf(map.points, ground);
-  std::vector<uint16_t> conflicts(n, 0);
+  std::vector<uint16_t> conflicts(tiles.point.size(), 0);  // per entry of tiles.point
   dynamics::RangeImageConfig ric;
   ric.res_deg = c.range_image_res_deg;
   ric.neighbourhood_px = c.range_image_neighbourhood_px;
@@ -125,23 +131,25 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, near.size(), 4), [&](const auto& r) {
         for (std::size_t q = r.begin(); q != r.end(); ++q)
           for (uint32_t e = tiles.begin[near[q]]; e < tiles.begin[near[q] + 1]; ++e) {
-            const uint32_t i = tiles.point[e];
-            const Eigen::Vector3f p = T_scan_world * map.points[i];
+            const Eigen::Vector3f p = T_scan_world * tiles.xyz[e];
             const float r2 = p.squaredNorm();
             if (r2 < lo || r2 > hi) continue;
             const float range = std::sqrt(r2), seen = image.at(p);
-            if (seen > range + c.margin_m + c.margin_per_m * range) ++conflicts[i];
+            if (seen > range + c.margin_m + c.margin_per_m * range) ++conflicts[e];
           }
       });
     }
   }
+  // Back to map order (ground points are never tested: no conflicts).
+  std::vector<uint16_t> conflicts_of(n, 0);
+  for (std::size_t e = 0; e < tiles.point.size(); ++e) conflicts_of[tiles.point[e]] = conflicts[e];
   // Compacted in place (a second copy of the map would double its memory).
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!ground[i]) ++result.tested;
     const auto observed = static_cast<float>(map.observations[i]);
-    if (conflicts[i] >= c.min_conflicts &&
-        conflicts[i] * std::max(1, c.scan_stride) >= c.conflict_ratio * observed) {
+    if (conflicts_of[i] >= c.min_conflicts &&
+        conflicts_of[i] * std::max(1, c.scan_stride) >= c.conflict_ratio * observed) {
       ++result.removed;
       continue;
     }

@@ -3,14 +3,15 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <queue>
 #include <stdexcept>
 #include <unordered_map>
 
-#include "unilips/core/hash.hpp"
 #include "unilips/core/voxel_hash_map.hpp"
+#include "unilips/mapping/voxel_cells.hpp"
 
 namespace unilips::mapping {
 namespace {
@@ -25,12 +26,13 @@ struct Cell {
   uint32_t last_scan = 0;     // the scan that last added a point (scans come in order)
 };
 
-// A static point of a scan in the world frame, m, its voxel, the voxel's hash and its tile.
+// A static point of a scan in the world frame, m, its voxel, the voxel's hash, and its index
+// among the static points of its scan (first sightings are ordered by it).
 struct Placed {
   Eigen::Vector3d p;
   int v[3];
+  uint32_t j;
   uint64_t hash;
-  int64_t tile;
 };
 
 // The map is built in square tiles of kTileVoxels x kTileVoxels voxels on the x-y plane (25.6 m
@@ -43,65 +45,12 @@ int64_t tileOf(const int (&v)[3]) {
   return floorDiv(v[0]) * (int64_t{1} << 32) + (floorDiv(v[1]) + (int64_t{1} << 31));
 }
 
-// splitmix64 finaliser of the packed voxel coordinates.
-uint64_t voxelHash(const int (&v)[3]) {
-  return core::mixBits(
-      (static_cast<uint64_t>(static_cast<uint32_t>(v[0])) << 32 | static_cast<uint32_t>(v[1])) ^
-      static_cast<uint64_t>(static_cast<uint32_t>(v[2])) * 0x9e3779b97f4a7c15ULL);
-}
-
 // The voxels are split by hash into this many shards, each filled by one task; the finished
 // cells are merged back into first-seen order at the end (any shard count gives the same map).
 constexpr uint64_t kShards = 2;
 uint64_t shardOf(uint64_t hash) {
   return (hash >> 56) % kShards;
 }
-
-// Voxel -> cell index, open addressing with linear probing (power-of-two size, at most half
-// full, 16-byte slots): one cache line per look-up where std::unordered_map chases a node.
-class VoxelCells {
- public:
-  VoxelCells() : slots_(1 << 10), mask_((1 << 10) - 1) {}
-
-  // The cell of voxel v (hash: voxelHash(v)); a new voxel gets `fresh` (and `inserted` is set).
-  uint32_t findOrAdd(const int (&v)[3], uint64_t hash, uint32_t fresh, bool& inserted) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    for (uint64_t h = hash & mask_;; h = (h + 1) & mask_) {
-      Slot& s = slots_[h];
-      if (s.cell == kFree) {
-        s = Slot{{v[0], v[1], v[2]}, fresh};
-        ++size_;
-        inserted = true;
-        return fresh;
-      }
-      if (s.v[0] == v[0] && s.v[1] == v[1] && s.v[2] == v[2]) {
-        inserted = false;
-        return s.cell;
-      }
-    }
-  }
-
- private:
-  static constexpr uint32_t kFree = ~uint32_t{0};
-  struct Slot {
-    int v[3] = {0, 0, 0};
-    uint32_t cell = kFree;
-  };
-  void grow() {
-    HugeVector<Slot> old(2 * slots_.size());
-    old.swap(slots_);
-    mask_ = slots_.size() - 1;
-    for (const Slot& s : old) {
-      if (s.cell == kFree) continue;
-      uint64_t h = voxelHash(s.v) & mask_;
-      while (slots_[h].cell != kFree) h = (h + 1) & mask_;
-      slots_[h] = s;
-    }
-  }
-  HugeVector<Slot> slots_;
-  std::size_t size_ = 0;
-  uint64_t mask_;
-};
 
 // A finished voxel: its point, its observation count and when it was first seen.
 struct Finished {
@@ -112,32 +61,101 @@ struct Finished {
 
 // The part of one tile in one shard while scans may still reach it.
 struct TilePart {
-  VoxelCells index;
+  detail::VoxelCells index;
   HugeVector<Cell> cells;  // in first-seen order
   uint32_t last_scan = 0;  // the last scan with a static point in the tile
 };
 
+// A scan's static points placed in the world, one list per shard (each in point order).
+using ShardedPoints = std::array<HugeVector<Placed>, kShards>;
+
 // The tiles each scan's static points fall in (sorted, unique), and the scans' points placed
 // in the world; `placed` may be null (then only the tiles are found).
 void placeScan(const core::ScanPoints& scan, const std::vector<uint8_t>& moving,
-               const Eigen::Isometry3d& T, double inv, HugeVector<Placed>* placed,
+               const Eigen::Isometry3d& T, double inv, ShardedPoints* placed,
                std::vector<int64_t>& tiles) {
   tiles.clear();
+  if (placed)
+    for (auto& shard : *placed) shard.clear();
   int64_t last_tile = 0;
+  uint32_t j = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!moving.empty() && moving[i]) continue;
     Placed q;
     q.p = T * scan[i].cast<double>();
     const Eigen::Vector3i v = (q.p * inv).array().floor().cast<int>();
     q.v[0] = v.x(), q.v[1] = v.y(), q.v[2] = v.z();
-    q.tile = tileOf(q.v);
-    if (tiles.empty() || q.tile != last_tile) tiles.push_back(last_tile = q.tile);
+    const int64_t tile = tileOf(q.v);
+    if (tiles.empty() || tile != last_tile) tiles.push_back(last_tile = tile);
     if (!placed) continue;
-    q.hash = voxelHash(q.v);
-    placed->push_back(q);
+    q.j = j++;
+    q.hash = detail::voxelHash(q.v);
+    (*placed)[shardOf(q.hash)].push_back(q);
   }
   std::sort(tiles.begin(), tiles.end());
   tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
+}
+
+// One shard's open tile parts; `at` returns the part of a tile (created on first use), cached
+// while consecutive points stay in one tile.
+struct OpenParts {
+  std::unordered_map<int64_t, TilePart> parts;  // node-based: parts stay put as tiles are added
+  const std::unordered_map<int64_t, uint32_t>* last_scan = nullptr;
+
+  struct Cursor {
+    int64_t key = 0;
+    TilePart* part = nullptr;
+  };
+  TilePart& at(Cursor& c, const Placed& q) {
+    const int64_t key = tileOf(q.v);
+    if (!c.part || c.key != key) {
+      c.key = key;
+      c.part = &parts[key];
+      c.part->last_scan = last_scan->at(key);
+    }
+    return *c.part;
+  }
+};
+
+// Adds one scan's points of one shard to their cells, in point order (so the sums are those of
+// a single pass). The slot of the point kSlotAhead ahead and the cell of the point kCellAhead
+// ahead are prefetched: the look-ups miss the cache, and the misses of a few points in a row
+// then overlap (about half the time of waiting for each in turn).
+void addPoints(const HugeVector<Placed>& pts, uint32_t scan_id, OpenParts& open) {
+  constexpr std::size_t kSlotAhead = 16, kCellAhead = 8;
+  OpenParts::Cursor here, slot_ahead, cell_ahead;
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    if (j + kSlotAhead < pts.size()) {
+      const Placed& f = pts[j + kSlotAhead];
+      open.at(slot_ahead, f).index.prefetch(f.hash);
+    }
+    if (j + kCellAhead < pts.size()) {
+      const Placed& f = pts[j + kCellAhead];
+      const TilePart& part = open.at(cell_ahead, f);
+      const uint32_t k = part.index.find(f.v, f.hash);
+      if (k != detail::VoxelCells::kFree) {
+        const char* cell = reinterpret_cast<const char*>(&part.cells[k]);
+        __builtin_prefetch(cell);
+        __builtin_prefetch(cell + sizeof(Cell) - 1);
+      }
+    }
+    const Placed& q = pts[j];
+    TilePart& tile = open.at(here, q);
+    bool inserted = false;
+    const uint32_t k =
+        tile.index.findOrAdd(q.v, q.hash, static_cast<uint32_t>(tile.cells.size()), inserted);
+    if (inserted) {
+      tile.cells.emplace_back();
+      tile.cells.back().first_seen = uint64_t{scan_id} << 32 | q.j;
+    }
+    Cell& c = tile.cells[k];
+    c.sum += q.p;
+    ++c.count;
+    if (c.observations == 0 || c.last_scan != scan_id) {
+      ++c.observations;
+      c.last_scan = scan_id;
+    }
+  }
 }
 
 }  // namespace
@@ -150,10 +168,6 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
     throw std::invalid_argument("buildStaticMap: scans, moving flags and poses differ in size");
   const double inv = 1.0 / voxel_m;
   const std::size_t n = scans.size();
-  const auto badFlags = [&](std::size_t s, const core::ScanPoints& scan) {
-    if (!moving[s].empty() && moving[s].size() != scan.size())
-      throw std::invalid_argument("buildStaticMap: moving flags differ in size from their scan");
-  };
 
   // Pass 1: the last scan to reach each tile (a scan read and placed once more, the tiles only).
   std::unordered_map<int64_t, uint32_t> last_scan;
@@ -172,11 +186,12 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
   // adds its voxels' points in scan order, point order, so the sums (and centroids) are
   // bit-identical to a single pass. After each block the tiles no later scan reaches leave the
   // tables as finished points, each tile part in first-seen order.
-  std::vector<std::unordered_map<int64_t, TilePart>> parts(kShards);
+  std::vector<OpenParts> open(kShards);
+  for (auto& o : open) o.last_scan = &last_scan;
   std::vector<std::vector<std::vector<Finished>>> finished(kShards);
   const auto finish = [&](uint64_t shard, std::size_t next_scan) {
-    auto& open = parts[shard];
-    for (auto it = open.begin(); it != open.end();) {
+    auto& parts = open[shard].parts;
+    for (auto it = parts.begin(); it != parts.end();) {
       if (it->second.last_scan >= next_scan) {
         ++it;
         continue;
@@ -186,51 +201,27 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
       for (const Cell& c : it->second.cells)
         done.push_back({c.first_seen, (c.sum / c.count).cast<float>(), c.observations});
       finished[shard].push_back(std::move(done));
-      it = open.erase(it);
+      it = parts.erase(it);
     }
   };
   constexpr std::size_t kBlock = 8;  // scans in flight (about 5 MB each)
-  std::vector<HugeVector<Placed>> placed(kBlock);
+  std::vector<ShardedPoints> placed(kBlock);
   std::vector<std::vector<int64_t>> no_tiles(kBlock);
+  std::vector<uint8_t> bad(kBlock);
   for (std::size_t first = 0; first < n; first += kBlock) {
     const std::size_t last = std::min(n, first + kBlock);
     tbb::parallel_for(first, last, [&](std::size_t s) {
       const auto scan = scans.scan(s);
-      placed[s - first].clear();
-      if (!moving[s].empty() && moving[s].size() != scan->size()) return;
+      bad[s - first] = !moving[s].empty() && moving[s].size() != scan->size();
+      if (bad[s - first]) return;
       placeScan(*scan, moving[s], poses[s], inv, &placed[s - first], no_tiles[s - first]);
     });
-    for (std::size_t s = first; s < last; ++s) badFlags(s, *scans.scan(s));
+    for (std::size_t s = first; s < last; ++s)
+      if (bad[s - first])
+        throw std::invalid_argument("buildStaticMap: moving flags differ in size from their scan");
     tbb::parallel_for(uint64_t{0}, kShards, [&](uint64_t shard) {
-      int64_t tile_key = 0;
-      TilePart* tile = nullptr;
-      for (std::size_t s = first; s < last; ++s) {
-        const auto id = static_cast<uint32_t>(s);
-        const HugeVector<Placed>& pts = placed[s - first];
-        for (std::size_t j = 0; j < pts.size(); ++j) {
-          const Placed& q = pts[j];
-          if (shardOf(q.hash) != shard) continue;
-          if (!tile || q.tile != tile_key) {
-            tile_key = q.tile;
-            tile = &parts[shard][tile_key];  // node-based: stays valid as tiles are added
-            tile->last_scan = last_scan.at(tile_key);
-          }
-          bool inserted = false;
-          const uint32_t k = tile->index.findOrAdd(
-              q.v, q.hash, static_cast<uint32_t>(tile->cells.size()), inserted);
-          if (inserted) {
-            tile->cells.emplace_back();
-            tile->cells.back().first_seen = uint64_t{id} << 32 | j;
-          }
-          Cell& c = tile->cells[k];
-          c.sum += q.p;
-          ++c.count;
-          if (c.observations == 0 || c.last_scan != id) {
-            ++c.observations;
-            c.last_scan = id;
-          }
-        }
-      }
+      for (std::size_t s = first; s < last; ++s)
+        addPoints(placed[s - first][shard], static_cast<uint32_t>(s), open[shard]);
       finish(shard, last);
     });
   }

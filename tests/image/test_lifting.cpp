@@ -277,5 +277,51 @@ TEST(Lifting, MovingIdsInLabelMapsLiftAsTheirClass) {
   EXPECT_EQ(r.labels[1], 30);
 }
 
+// One workspace carried through scans of different sizes, cameras of different image sizes and
+// every rule gives what a fresh lift gives: no buffer keeps anything of the call before (a stale
+// depth map would hide points, stale border distances would keep labels from other views).
+TEST(Lifting, AReusedWorkspaceGivesTheResultsOfFreshBuffers) {
+  const core::Camera small = testCamera(64, 48, 40), large = testCamera(160, 120, 100);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> ux(-0.8f, 0.8f), uy(-0.6f, 0.6f), ud(1.f, 30.f);
+  std::uniform_int_distribution<int> label(1, 99);
+  LiftWorkspace ws;
+  int compared = 0, occluded = 0;
+  for (int scan = 0; scan < 12; ++scan) {
+    std::vector<Eigen::Vector3f> pts;
+    const int n = scan % 3 == 0 ? 4000 : 500;  // a large scan, then smaller ones
+    for (int i = 0; i < n; ++i) {
+      const float d = ud(rng);
+      pts.emplace_back(ux(rng) * d, uy(rng) * d, d);
+    }
+    const core::Camera& first = scan % 2 ? small : large;
+    const core::Camera& second = scan % 2 ? large : small;
+    cv::Mat l1(first.height, first.width, CV_16UC1), l2(second.height, second.width, CV_16UC1);
+    for (cv::Mat* l : {&l1, &l2})
+      for (int r = 0; r < l->rows; ++r)
+        for (int c = 0; c < l->cols; ++c) l->at<uint16_t>(r, c) = static_cast<uint16_t>(label(rng));
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(0.5 * scan, 0, 0);
+    std::vector<CameraView> views = {{&first, l1, Eigen::Isometry3d::Identity()}};
+    if (scan % 4 != 3) views.push_back({&second, l2, T});  // sometimes one view only
+    LiftingConfig config;
+    config.rule = scan % 2 ? VisibilityRule::kPaper : VisibilityRule::kSurrounded;
+    config.occlusion_mask = scan % 5 != 4;
+    config.neighbourhood_half_width_px = scan % 3;
+    config.neighbourhood_half_height_px = 1 + scan % 4;
+    const LiftResult fresh = lift(pts, views, config);
+    const LiftResult reused = lift(pts, views, config, ws);
+    ASSERT_EQ(reused.labels, fresh.labels) << "scan " << scan;
+    ASSERT_EQ(reused.view, fresh.view) << "scan " << scan;
+    ASSERT_EQ(reused.camera, fresh.camera) << "scan " << scan;
+    EXPECT_EQ(reused.inside, fresh.inside);
+    EXPECT_EQ(reused.occluded, fresh.occluded);
+    compared += static_cast<int>(fresh.inside);
+    occluded += static_cast<int>(fresh.occluded);
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(occluded, 1000);  // the visibility test did drop points
+}
+
 }  // namespace
 }  // namespace unilips::image

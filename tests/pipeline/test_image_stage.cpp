@@ -3,8 +3,11 @@
 // ground-truth depth image (a truly hidden point lies behind a nearer surface).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <thread>
 
 #include "unilips/eval/semantic.hpp"
 #include "unilips/io/error.hpp"
@@ -173,5 +176,143 @@ TEST(ImageStage, FolderSourceMapsForeignLabelSpaces) {
   } catch (const io::InputError& e) {
     EXPECT_EQ(e.path(), folder / "image_02" / (seq->frameName(0) + ".png"));
   }
+  fs::remove_all(folder);
+}
+
+namespace {
+
+// A label source that must be called one frame at a time (concurrent() false): counts how many
+// calls overlap.
+class OneAtATime final : public pipeline::LabelSource {
+ public:
+  explicit OneAtATime(const pipeline::LabelSource& inner) : inner_(inner) {}
+  std::string describe() const override { return inner_.describe(); }
+  cv::Mat labels(std::size_t camera, std::size_t frame) const override {
+    const int now = ++active_;
+    max_active = std::max(max_active.load(), now);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // room for an overlap
+    cv::Mat m = inner_.labels(camera, frame);
+    --active_;
+    return m;
+  }
+  mutable std::atomic<int> max_active{0};
+
+ private:
+  const pipeline::LabelSource& inner_;
+  mutable std::atomic<int> active_{0};
+};
+
+void expectSameMatrix(const eval::ConfusionMatrix& a, const eval::ConfusionMatrix& b) {
+  for (int p = 0; p < eval::kNumTrainClasses; ++p)
+    for (int g = 0; g < eval::kNumTrainClasses; ++g) ASSERT_EQ(a.at(p, g), b.at(p, g)) << p << g;
+}
+
+}  // namespace
+
+// The stage lifts several frames at once; its results are those of a plain frame-by-frame loop
+// over liftFrame (labels, in-view flags, counts, both confusion matrices), with frames without
+// label maps and a skipped (empty) scan among them, and with a source that allows one call at a
+// time (which the stage then gets).
+TEST(ImageStage, FramesLiftedInParallelEqualAFrameByFrameLoop) {
+  const Drive& d = simulatedDrive();
+  const auto seq = io::openSequence(d.dir);
+  const auto poses = *seq->referencePoses();
+  const std::size_t n = seq->numFrames();
+  std::vector<std::vector<Eigen::Vector3f>> scans;
+  for (std::size_t i = 0; i < n; ++i) scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
+  scans[5].clear();  // a frame the LiDAR branch skipped
+  const fs::path folder = d.dir.string() + "_some_maps";
+  fs::create_directories(folder / "image_02");
+  for (std::size_t i = 0; i < n; ++i)
+    if (i != 3 && i != 9) {
+      const std::string name = seq->frameName(i) + ".png";
+      fs::copy_file(d.dir / "seg2d" / "image_02" / name, folder / "image_02" / name,
+                    fs::copy_options::overwrite_existing);
+    }
+  pipeline::ImageStageConfig config;
+  config.labels.source = "folder";
+  config.labels.folder = folder;
+  const auto source = pipeline::makeLabelSource(config.labels, *seq);
+  ASSERT_TRUE(source->concurrent());
+  const core::InMemoryScans scan_source(scans);
+  const auto r = pipeline::runImageStage(*seq, scan_source, poses, config, source.get());
+
+  // The frame-by-frame reference, as the stage computed it before it ran frames in parallel.
+  pipeline::ImageStageConfig no_mask = config;
+  no_mask.lifting.occlusion_mask = false;
+  std::size_t inside = 0, occluded = 0, labelled = 0, without_maps = 0;
+  eval::ConfusionMatrix with_mask, without_mask;
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::Mat map = source->labels(0, i);
+    without_maps += map.empty();
+    if (map.empty() || scans[i].empty()) {
+      EXPECT_EQ(r.lifted.get(i), std::vector<uint16_t>(scans[i].size(), 0)) << i;
+      EXPECT_EQ(r.in_view.get(i), std::vector<uint8_t>(scans[i].size(), 0)) << i;
+      continue;
+    }
+    const image::LiftResult lifted = pipeline::liftFrame(*seq, i, scans[i], {map}, poses, config);
+    const image::LiftResult raw = pipeline::liftFrame(*seq, i, scans[i], {map}, poses, no_mask);
+    inside += lifted.inside;
+    occluded += lifted.occluded;
+    std::vector<uint8_t> in_view(scans[i].size());
+    const auto gt = seq->labels(i);
+    ASSERT_TRUE(gt && gt->size() == scans[i].size());
+    for (std::size_t k = 0; k < scans[i].size(); ++k) {
+      labelled += lifted.labels[k] != 0;
+      in_view[k] = lifted.view[k] != image::PointView::kOutside;
+      if (!in_view[k]) continue;
+      with_mask.add(lifted.labels[k], static_cast<uint16_t>((*gt)[k] & 0xFFFFu));
+      without_mask.add(raw.labels[k], static_cast<uint16_t>((*gt)[k] & 0xFFFFu));
+    }
+    ASSERT_EQ(r.lifted.get(i), lifted.labels) << i;
+    ASSERT_EQ(r.in_view.get(i), in_view) << i;
+  }
+  EXPECT_EQ(r.frames_without_maps, 2u);
+  EXPECT_EQ(without_maps, 2u);
+  EXPECT_EQ(r.points_inside, inside);
+  EXPECT_EQ(r.points_occluded, occluded);
+  EXPECT_EQ(r.points_labelled, labelled);
+  EXPECT_GT(occluded, 0u);
+  ASSERT_TRUE(r.has_scores);
+  expectSameMatrix(r.with_mask, with_mask);
+  expectSameMatrix(r.without_mask, without_mask);
+
+  // A source that is not safe from several threads is called one frame at a time.
+  const OneAtATime serial(*source);
+  const auto s = pipeline::runImageStage(*seq, scan_source, poses, config, &serial);
+  EXPECT_EQ(serial.max_active.load(), 1);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(s.lifted.get(i), r.lifted.get(i)) << i;
+  EXPECT_EQ(s.points_labelled, r.points_labelled);
+  fs::remove_all(folder);
+}
+
+// Two unreadable maps among the frames in flight: the error is the first one in frame order,
+// whichever frame's task failed first.
+TEST(ImageStage, TheFirstBadFrameInFrameOrderIsReported) {
+  const Drive& d = simulatedDrive();
+  const auto seq = io::openSequence(d.dir);
+  const auto poses = *seq->referencePoses();
+  const fs::path folder = d.dir.string() + "_bad_maps";
+  fs::create_directories(folder / "image_02");
+  for (std::size_t i = 0; i < seq->numFrames(); ++i) {
+    const fs::path to = folder / "image_02" / (seq->frameName(i) + ".png");
+    if (i == 2 || i == 5)
+      cv::imwrite(to.string(), cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));  // wrong size
+    else
+      fs::copy_file(d.dir / "seg2d" / "image_02" / to.filename(), to,
+                    fs::copy_options::overwrite_existing);
+  }
+  std::vector<std::vector<Eigen::Vector3f>> scans;
+  for (std::size_t i = 0; i < seq->numFrames(); ++i)
+    scans.push_back(pipeline::deskewedScan(*seq, i, poses).xyz);
+  pipeline::ImageStageConfig config;
+  config.labels.source = "folder";
+  config.labels.folder = folder;
+  for (int run = 0; run < 3; ++run) try {
+      pipeline::runImageStage(*seq, core::InMemoryScans(scans), poses, config);
+      FAIL() << "expected InputError";
+    } catch (const io::InputError& e) {
+      EXPECT_EQ(e.path(), folder / "image_02" / (seq->frameName(2) + ".png"));
+    }
   fs::remove_all(folder);
 }

@@ -76,9 +76,24 @@ struct LiftResult {
   std::size_t occluded = 0;      // of those, dropped by the visibility test
 };
 
+// Buffers of lift() kept from one call to the next (depth and minimum images, projections):
+// a fresh allocation of their size costs more in first-touch page faults than the lifting itself
+// on a virtual machine. One workspace per thread; the results do not depend on it.
+struct LiftWorkspace {
+  std::vector<int> point;
+  std::vector<cv::Point> pixel;
+  std::vector<float> depth;
+  std::vector<int> best_border;
+  cv::Mat sparse_depth;
+  std::vector<cv::Mat> minima;  // the min-filtered depth maps of the visibility rule
+};
+
 // Throws std::invalid_argument when a view has no camera or a label map of the wrong size/type.
 LiftResult lift(const std::vector<Eigen::Vector3f>& points, const std::vector<CameraView>& views,
                 const LiftingConfig& config = {});
+// The same, with the buffers of `workspace` (same result).
+LiftResult lift(const std::vector<Eigen::Vector3f>& points, const std::vector<CameraView>& views,
+                const LiftingConfig& config, LiftWorkspace& workspace);
 
 // The per-pixel depth D of a set of projected points: CV_32FC1, +inf where no point falls.
 // u, v: integer pixel of each point (already inside the image); depth_m: camera depth.

@@ -40,16 +40,22 @@ struct ImageStageResult {
 
 // One frame: label maps of every camera (empty Mat = none) lifted onto the deskewed points.
 // T_world_scan: the refined pose of every frame (used to interpolate the exposure poses).
+// workspace (optional): lift()'s buffers, kept by the caller from frame to frame.
 image::LiftResult liftFrame(const io::Sequence& seq, std::size_t frame,
                             const std::vector<Eigen::Vector3f>& points,
                             const std::vector<cv::Mat>& label_maps,
                             const std::vector<Eigen::Isometry3d>& T_world_scan,
-                            const ImageStageConfig& config);
+                            const ImageStageConfig& config,
+                            image::LiftWorkspace* workspace = nullptr);
 
 // The scan-to-exposure transform of camera c at frame i (identity without an image time).
 Eigen::Isometry3d exposureFromScan(const io::Sequence& seq, std::size_t camera, std::size_t frame,
                                    const std::vector<Eigen::Isometry3d>& T_world_scan);
 
+// Frames are read and lifted on TBB's threads, a few at a time (LabelSource::concurrent; one
+// at a time otherwise), and taken up in frame order: the results are those of a frame-by-frame
+// loop. lifting_s is the stage's wall time less the share of its frames' task time that went to
+// scoring (which runs in the same tasks).
 // seg2d_dir (optional): where maps computed here (the ensemble) are written as
 // <seg2d_dir>/<camera>/<frame>.png, SemanticKITTI ids. work_dir (optional): where the lifted
 // labels and in-view flags are kept (ScanValues on disk); empty = in memory.

@@ -38,6 +38,9 @@ class LabelSource {
   virtual cv::Mat labels(std::size_t camera, std::size_t frame) const = 0;
   // True when the maps are computed here (not read from files): the stage then writes them.
   virtual bool computed() const { return false; }
+  // True when labels() may be called from several threads at once (the stage then reads the
+  // maps of several frames in parallel).
+  virtual bool concurrent() const { return false; }
 };
 
 // Throws io::InputError (naming the folder or table) or std::invalid_argument (unknown source).
@@ -50,6 +53,7 @@ class FolderLabelSource : public LabelSource {
   FolderLabelSource(std::filesystem::path folder, core::LabelTable table, const io::Sequence& seq);
   std::string describe() const override;
   cv::Mat labels(std::size_t camera, std::size_t frame) const override;
+  bool concurrent() const override { return true; }  // reads and decodes files only
 
  private:
   std::filesystem::path folder_;

@@ -168,3 +168,19 @@ TEST(StaticMap, ALongDriveThatComesBackEqualsASinglePass) {
   }
   EXPECT_GT(revisited, 100u);  // voxels of the first tiles seen again on the way back
 }
+
+// Flags of the wrong size for a scan in a later block of scans (the scans are read and placed
+// a block at a time, in parallel): the build throws, as for the first scan.
+TEST(StaticMap, WrongFlagsOfALaterScanThrow) {
+  std::vector<std::vector<Eigen::Vector3f>> scans(20, std::vector<Eigen::Vector3f>(50));
+  for (std::size_t s = 0; s < scans.size(); ++s)
+    for (std::size_t i = 0; i < scans[s].size(); ++i)
+      scans[s][i] = Eigen::Vector3f(0.3f * i + 0.05f, 0.1f * s + 0.05f, 0.05f);  // voxel centres
+  std::vector<std::vector<uint8_t>> moving(scans.size());
+  const std::vector<Eigen::Isometry3d> poses(scans.size(), Eigen::Isometry3d::Identity());
+  EXPECT_EQ(mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses).points.size(),
+            50u * 20u);
+  moving[13].assign(49, 0);
+  EXPECT_THROW(mapping::buildStaticMap(core::BorrowedScans(scans), moving, poses),
+               std::invalid_argument);
+}

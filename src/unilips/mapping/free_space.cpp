@@ -6,49 +6,95 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
-#include "unilips/core/voxel_hash_map.hpp"
+#include "unilips/core/hash.hpp"
 #include "unilips/dynamics/range_image.hpp"
 
 namespace unilips::mapping {
 namespace {
 
+// Cell key -> index in order of first appearance, open addressing with linear probing (at most
+// half full): ground cells and tiles are looked up once or twice per map point, where
+// std::unordered_map chased a node (and allocated one per cell).
+class CellIndex {
+ public:
+  static constexpr uint32_t kNone = ~uint32_t{0};
+  static uint64_t key(int64_t x, int64_t y) {
+    return static_cast<uint64_t>(x) << 32 ^ static_cast<uint32_t>(y);
+  }
+
+  // The index of `key`; a new key gets size() (and `fresh` is set).
+  uint32_t findOrAdd(uint64_t key, bool& fresh) {
+    if (2 * (keys_.size() + 1) > slots_.size()) grow();
+    Slot* s = probe(key);
+    fresh = s->index == kNone;
+    if (fresh) {
+      *s = Slot{key, static_cast<uint32_t>(keys_.size())};
+      keys_.push_back(key);
+    }
+    return s->index;
+  }
+  uint32_t find(uint64_t key) const { return const_cast<CellIndex*>(this)->probe(key)->index; }
+  const std::vector<uint64_t>& keys() const { return keys_; }  // by index
+
+ private:
+  struct Slot {
+    uint64_t key = 0;
+    uint32_t index = kNone;
+  };
+  Slot* probe(uint64_t key) {
+    for (uint64_t h = core::mixBits(key) & (slots_.size() - 1);; h = (h + 1) & (slots_.size() - 1))
+      if (slots_[h].index == kNone || slots_[h].key == key) return &slots_[h];
+  }
+  void grow() {
+    slots_.assign(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{});
+    for (uint32_t i = 0; i < keys_.size(); ++i) *probe(keys_[i]) = Slot{keys_[i], i};
+  }
+  std::vector<Slot> slots_;
+  std::vector<uint64_t> keys_;
+};
+
 // Per map point: true when it lies within ground_height_m of the lowest map point of the 3x3
 // ground cells around it (world z up).
 std::vector<uint8_t> groundPoints(const std::vector<Eigen::Vector3f>& pts,
                                   const FreeSpaceConfig& c) {
-  std::unordered_map<core::Voxel, float, core::VoxelHash> lowest;
-  auto cellOf = [&](const Eigen::Vector3f& p) {
-    return core::Voxel(static_cast<int>(std::floor(p.x() / c.ground_cell_m)),
-                       static_cast<int>(std::floor(p.y() / c.ground_cell_m)), 0);
-  };
-  for (const auto& p : pts) {
-    auto [it, fresh] = lowest.try_emplace(cellOf(p), p.z());
-    if (!fresh) it->second = std::min(it->second, p.z());
+  CellIndex cells;
+  std::vector<float> lowest;                  // per cell
+  std::vector<uint32_t> cell_of(pts.size());  // per point
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto cx = static_cast<int>(std::floor(pts[i].x() / c.ground_cell_m));
+    const auto cy = static_cast<int>(std::floor(pts[i].y() / c.ground_cell_m));
+    bool fresh = false;
+    cell_of[i] = cells.findOrAdd(CellIndex::key(cx, cy), fresh);
+    if (fresh)
+      lowest.push_back(pts[i].z());
+    else
+      lowest[cell_of[i]] = std::min(lowest[cell_of[i]], pts[i].z());
   }
   // The floor of each occupied cell (lowest over its 3x3 cells), once per cell, not per point.
-  std::unordered_map<core::Voxel, float, core::VoxelHash> floor_of;
-  floor_of.reserve(lowest.size());
-  for (const auto& [v, z] : lowest) {
+  std::vector<float> floor_of(lowest.size());
+  for (std::size_t k = 0; k < lowest.size(); ++k) {
+    const auto cx = static_cast<int>(cells.keys()[k] >> 32);
+    const auto cy = static_cast<int>(static_cast<uint32_t>(cells.keys()[k]));
     float floor = std::numeric_limits<float>::max();
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy) {
-        const auto it = lowest.find(v + core::Voxel(dx, dy, 0));
-        if (it != lowest.end()) floor = std::min(floor, it->second);
+        const uint32_t j = cells.find(CellIndex::key(cx + dx, cy + dy));
+        if (j != CellIndex::kNone) floor = std::min(floor, lowest[j]);
       }
-    floor_of.emplace(v, floor);
+    floor_of[k] = floor;
   }
   std::vector<uint8_t> ground(pts.size(), 0);
   for (std::size_t i = 0; i < pts.size(); ++i)
-    ground[i] = pts[i].z() <= floor_of.at(cellOf(pts[i])) + c.ground_height_m;
+    ground[i] = pts[i].z() <= floor_of[cell_of[i]] + c.ground_height_m;
   return ground;
 }
 
 // The tested (non-ground) map points grouped by square tiles of the ground plane, each with the
 // bounding box of its points, so that a scan skips the tiles beyond its range band. The points
 // are copied in tile order (12 bytes a point): a scan then reads them in a stream, where reading
-// them through their indices missed the cache on most points.
+// them through their indices missed the cache on most points. Tiles come in order of first
+// appearance, points in map order within a tile (the counts do not depend on either).
 struct Tiles {
   static constexpr double kSize = 8.0;  // tile edge, m
   std::vector<uint32_t> point;          // point indices, tile after tile
@@ -58,28 +104,32 @@ struct Tiles {
 };
 
 Tiles tilesOf(const std::vector<Eigen::Vector3f>& pts, const std::vector<uint8_t>& ground) {
-  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  CellIndex index;
+  std::vector<uint32_t> tile_of(pts.size(), CellIndex::kNone);
+  std::vector<uint32_t> count;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (ground[i]) continue;
     const auto tx = static_cast<int64_t>(std::floor(pts[i].x() / Tiles::kSize));
     const auto ty = static_cast<int64_t>(std::floor(pts[i].y() / Tiles::kSize));
-    keyed.emplace_back(static_cast<uint64_t>(tx) << 32 ^ static_cast<uint32_t>(ty),
-                       static_cast<uint32_t>(i));
+    bool fresh = false;
+    tile_of[i] = index.findOrAdd(CellIndex::key(tx, ty), fresh);
+    if (fresh) count.push_back(0);
+    ++count[tile_of[i]];
   }
-  std::sort(keyed.begin(), keyed.end());
   Tiles t;
-  t.point.reserve(keyed.size());
-  t.xyz.reserve(keyed.size());
-  for (std::size_t k = 0; k < keyed.size(); ++k) {
-    if (k == 0 || keyed[k].first != keyed[k - 1].first) {
-      t.begin.push_back(static_cast<uint32_t>(k));
-      t.box.emplace_back();
-    }
-    t.point.push_back(keyed[k].second);
-    t.xyz.push_back(pts[keyed[k].second]);
-    t.box.back().extend(pts[keyed[k].second].cast<double>());
+  t.begin.assign(count.size() + 1, 0);
+  for (std::size_t k = 0; k < count.size(); ++k) t.begin[k + 1] = t.begin[k] + count[k];
+  t.point.resize(t.begin.back());
+  t.xyz.resize(t.begin.back());
+  t.box.resize(count.size());
+  std::vector<uint32_t> next(t.begin.begin(), t.begin.end() - 1);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (tile_of[i] == CellIndex::kNone) continue;
+    const uint32_t e = next[tile_of[i]]++;
+    t.point[e] = static_cast<uint32_t>(i);
+    t.xyz[e] = pts[i];
+    t.box[tile_of[i]].extend(pts[i].cast<double>());
   }
-  t.begin.push_back(static_cast<uint32_t>(keyed.size()));
   return t;
 }
 

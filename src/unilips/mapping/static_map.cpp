@@ -76,7 +76,13 @@ void placeScan(const core::ScanPoints& scan, const std::vector<uint8_t>& moving,
                std::vector<int64_t>& tiles) {
   tiles.clear();
   if (placed)
-    for (auto& shard : *placed) shard.clear();
+    for (auto& shard : *placed) {
+      shard.clear();
+      // Room for the scan at once: one block of 2 MB pages (HugeVector) instead of a doubling
+      // run through 4 KB pages, each a page fault at first touch.
+      const std::size_t room = scan.size() / kShards + scan.size() / 16;
+      if (shard.capacity() < room) shard.reserve(room);
+    }
   int64_t last_tile = 0;
   uint32_t j = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
@@ -188,7 +194,10 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
   // tables as finished points, each tile part in first-seen order.
   std::vector<OpenParts> open(kShards);
   for (auto& o : open) o.last_scan = &last_scan;
-  std::vector<std::vector<std::vector<Finished>>> finished(kShards);
+  // The finished voxels of each shard, part after part (one growing block of 2 MB pages rather
+  // than a vector of 4 KB pages per part), and where each part lies in it.
+  std::vector<HugeVector<Finished>> finished(kShards);
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> done_parts(kShards);
   const auto finish = [&](uint64_t shard, std::size_t next_scan) {
     auto& parts = open[shard].parts;
     for (auto it = parts.begin(); it != parts.end();) {
@@ -196,11 +205,10 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
         ++it;
         continue;
       }
-      std::vector<Finished> done;
-      done.reserve(it->second.cells.size());
+      HugeVector<Finished>& done = finished[shard];
+      done_parts[shard].emplace_back(done.size(), done.size() + it->second.cells.size());
       for (const Cell& c : it->second.cells)
         done.push_back({c.first_seen, (c.sum / c.count).cast<float>(), c.observations});
-      finished[shard].push_back(std::move(done));
       it = parts.erase(it);
     }
   };
@@ -226,28 +234,56 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
     });
   }
 
-  // Merge the finished tile parts by first sighting (each part is in first-seen order).
-  std::vector<const std::vector<Finished>*> lists;
-  for (const auto& shard : finished)
-    for (const auto& part : shard) lists.push_back(&part);
-  std::size_t total = 0;
-  for (const auto* l : lists) total += l->size();
-  using Head = std::pair<uint64_t, std::size_t>;  // (first_seen, list)
-  std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
-  std::vector<std::size_t> next(lists.size(), 0);
-  for (std::size_t l = 0; l < lists.size(); ++l)
-    if (!lists[l]->empty()) heads.emplace(lists[l]->front().first_seen, l);
-  StaticMap map;
-  map.points.reserve(total);
-  map.observations.reserve(total);
-  while (!heads.empty()) {
-    const std::size_t l = heads.top().second;
-    heads.pop();
-    const Finished& f = (*lists[l])[next[l]++];
-    map.points.push_back(f.point);
-    map.observations.push_back(f.observations);
-    if (next[l] < lists[l]->size()) heads.emplace((*lists[l])[next[l]].first_seen, l);
+  // Merge the finished tile parts by first sighting (each part is in first-seen order), in
+  // parallel over ranges of first scans: a range's voxels take consecutive places in the map.
+  struct List {
+    const Finished* begin;
+    const Finished* end;
+    std::size_t size() const { return static_cast<std::size_t>(end - begin); }
+    const Finished& operator[](std::size_t k) const { return begin[k]; }
+  };
+  std::vector<List> lists;
+  for (uint64_t shard = 0; shard < kShards; ++shard)
+    for (const auto& [b, e] : done_parts[shard])
+      lists.push_back({finished[shard].data() + b, finished[shard].data() + e});
+  constexpr std::size_t kRanges = 16;
+  // from[r][l]: the first entry of list l first seen in scan range r or later.
+  std::vector<std::vector<std::size_t>> from(kRanges + 1, std::vector<std::size_t>(lists.size()));
+  std::vector<std::size_t> offset(kRanges + 1, 0);  // of each range in the map
+  for (std::size_t r = 0; r <= kRanges; ++r) {
+    const uint64_t key = static_cast<uint64_t>(n * r / kRanges) << 32;
+    for (std::size_t l = 0; l < lists.size(); ++l) {
+      const List& list = lists[l];
+      from[r][l] =
+          r == kRanges
+              ? list.size()
+              : static_cast<std::size_t>(std::lower_bound(list.begin, list.end, key,
+                                                          [](const Finished& f, uint64_t k) {
+                                                            return f.first_seen < k;
+                                                          }) -
+                                         list.begin);
+      if (r > 0) offset[r] += from[r][l] - from[r - 1][l];
+    }
+    if (r > 0) offset[r] += offset[r - 1];
   }
+  StaticMap map;
+  map.points.resize(offset[kRanges]);
+  map.observations.resize(offset[kRanges]);
+  tbb::parallel_for(std::size_t{0}, kRanges, [&](std::size_t r) {
+    using Head = std::pair<uint64_t, std::size_t>;  // (first_seen, list)
+    std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
+    std::vector<std::size_t> next = from[r];
+    for (std::size_t l = 0; l < lists.size(); ++l)
+      if (next[l] < from[r + 1][l]) heads.emplace(lists[l][next[l]].first_seen, l);
+    for (std::size_t out = offset[r]; !heads.empty(); ++out) {
+      const std::size_t l = heads.top().second;
+      heads.pop();
+      const Finished& f = lists[l][next[l]++];
+      map.points[out] = f.point;
+      map.observations[out] = f.observations;
+      if (next[l] < from[r + 1][l]) heads.emplace(lists[l][next[l]].first_seen, l);
+    }
+  });
   return map;
 }
 

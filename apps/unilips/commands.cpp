@@ -106,7 +106,7 @@ void printSummary(const std::string& metrics_json) {
          {"150-250", "depth.density_ratio_150_250"}}},
        {"runtime s",
         {{"odometry", "runtime.odometry_s"},
-         {"f_mos", "runtime.mos_init_s"},
+         {"f_mos(extra)", "runtime.mos_init_s"},
          {"mapping", "runtime.mapping_s"},
          {"map", "runtime.static_map_s"},
          {"lifting", "runtime.lifting_s"},

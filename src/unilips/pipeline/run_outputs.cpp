@@ -80,7 +80,7 @@ std::string lidarLogLines(const fs::path& input, const io::Sequence& seq,
                           const LidarBranchResult& r) {
   return fmt::format(
       "input {} ({}, {} frames)\nodometry {:.2f} s ({} frames with the IMU prior)\n"
-      "mos_init {:.2f} s\n",
+      "mos_init {:.2f} s more (f_mos runs beside the odometry, a few frames behind)\n",
       input.string(), seq.format(), seq.numFrames(), r.odometry_s, r.frames_with_imu, r.mos_s);
 }
 

@@ -44,7 +44,7 @@ constexpr Headline kHeadlines[] = {
     {"dense depth", "depth.raw_coverage_pct_0_80", "raw scan pixels with depth 0-80 m", "%.1f %%"},
     {"dense depth", "depth.density_ratio", "density ratio dense / raw", "%.2f x"},
     {"runtime", "runtime.odometry_s", "odometry", "%.2f s"},
-    {"runtime", "runtime.mos_init_s", "initial moving objects", "%.2f s"},
+    {"runtime", "runtime.mos_init_s", "initial moving objects, after the odometry", "%.2f s"},
     {"runtime", "runtime.mapping_s", "mapping", "%.2f s"},
     {"runtime", "runtime.static_map_s", "static map", "%.2f s"},
     {"runtime", "runtime.lifting_s", "lifting", "%.2f s"},

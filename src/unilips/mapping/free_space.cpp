@@ -91,14 +91,11 @@ std::vector<uint8_t> groundPoints(const std::vector<Eigen::Vector3f>& pts,
 }
 
 // The tested (non-ground) map points grouped by square tiles of the ground plane, each with the
-// bounding box of its points, so that a scan skips the tiles beyond its range band. The points
-// are copied in tile order (12 bytes a point): a scan then reads them in a stream, where reading
-// them through their indices missed the cache on most points. Tiles come in order of first
-// appearance, points in map order within a tile (the counts do not depend on either).
+// bounding box of its points, so that a scan skips the tiles beyond its range band. Tiles come
+// in order of first appearance, points in map order within a tile (no count depends on either).
 struct Tiles {
   static constexpr double kSize = 8.0;  // tile edge, m
   std::vector<uint32_t> point;          // point indices, tile after tile
-  std::vector<Eigen::Vector3f> xyz;     // their positions, m (world), same order
   std::vector<uint32_t> begin;          // per tile: first entry in `point`; one extra = size
   std::vector<Eigen::AlignedBox3d> box;
 };
@@ -120,30 +117,21 @@ Tiles tilesOf(const std::vector<Eigen::Vector3f>& pts, const std::vector<uint8_t
   t.begin.assign(count.size() + 1, 0);
   for (std::size_t k = 0; k < count.size(); ++k) t.begin[k + 1] = t.begin[k] + count[k];
   t.point.resize(t.begin.back());
-  t.xyz.resize(t.begin.back());
   t.box.resize(count.size());
   std::vector<uint32_t> next(t.begin.begin(), t.begin.end() - 1);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (tile_of[i] == CellIndex::kNone) continue;
     const uint32_t e = next[tile_of[i]]++;
     t.point[e] = static_cast<uint32_t>(i);
-    t.xyz[e] = pts[i];
     t.box[tile_of[i]].extend(pts[i].cast<double>());
   }
   return t;
 }
 
-}  // namespace
-
-FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
-                                  const std::vector<Eigen::Isometry3d>& poses,
-                                  const FreeSpaceConfig& c) {
-  FreeSpaceResult result;
-  const std::size_t n = map.points.size();
-  if (n == 0 || scans.size() == 0) return result;
-  const std::vector<uint8_t> ground = groundPoints(map.points, c);
-  const Tiles tiles = tilesOf(map.points, ground);
-  std::vector<uint16_t> conflicts(tiles.point.size(), 0);  // per entry of tiles.point
+// Per tested point (entries of tiles.point), how many of the tested scans saw through it.
+void countConflicts(const std::vector<Eigen::Vector3f>& points, const Tiles& tiles,
+                    const core::ScanSource& scans, const std::vector<Eigen::Isometry3d>& poses,
+                    const FreeSpaceConfig& c, std::vector<uint16_t>& conflicts) {
   dynamics::RangeImageConfig ric;
   ric.res_deg = c.range_image_res_deg;
   ric.neighbourhood_px = c.range_image_neighbourhood_px;
@@ -151,6 +139,7 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
   // A tile whose box lies this much beyond the range band holds no point the band admits
   // (float rounding of the points' ranges is far below it), m.
   constexpr double kSlack = 0.05;
+  constexpr uint32_t kAhead = 16;
   const std::size_t stride = static_cast<std::size_t>(std::max(1, c.scan_stride));
   std::vector<std::size_t> tested;  // the scans that test
   for (std::size_t s = 0; s < scans.size(); s += stride) tested.push_back(s);
@@ -181,7 +170,12 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, near.size(), 4), [&](const auto& r) {
         for (std::size_t q = r.begin(); q != r.end(); ++q)
           for (uint32_t e = tiles.begin[near[q]]; e < tiles.begin[near[q] + 1]; ++e) {
-            const Eigen::Vector3f p = T_scan_world * tiles.xyz[e];
+            // The points are read through their indices: most reads miss the cache, so the
+            // point kAhead entries on is asked for now (a copy of the points in tile order
+            // would cost 12 bytes a point, 100 MB on a 1000-frame log).
+            if (e + kAhead < tiles.point.size())
+              __builtin_prefetch(&points[tiles.point[e + kAhead]]);
+            const Eigen::Vector3f p = T_scan_world * points[tiles.point[e]];
             const float r2 = p.squaredNorm();
             if (r2 < lo || r2 > hi) continue;
             const float range = std::sqrt(r2), seen = image.at(p);
@@ -190,9 +184,23 @@ FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
       });
     }
   }
+}
+
+}  // namespace
+
+FreeSpaceResult removeSeenThrough(StaticMap& map, const core::ScanSource& scans,
+                                  const std::vector<Eigen::Isometry3d>& poses,
+                                  const FreeSpaceConfig& c) {
+  FreeSpaceResult result;
+  const std::size_t n = map.points.size();
+  if (n == 0 || scans.size() == 0) return result;
+  const std::vector<uint8_t> ground = groundPoints(map.points, c);
+  const Tiles tiles = tilesOf(map.points, ground);
+  std::vector<uint16_t> conflicts(tiles.point.size(), 0);  // per entry of tiles.point
+  countConflicts(map.points, tiles, scans, poses, c, conflicts);
   // Back to map order (ground points are never tested: no conflicts).
   std::vector<uint16_t> conflicts_of(n, 0);
-  for (std::size_t e = 0; e < tiles.point.size(); ++e) conflicts_of[tiles.point[e]] = conflicts[e];
+  for (std::size_t e = 0; e < conflicts.size(); ++e) conflicts_of[tiles.point[e]] = conflicts[e];
   // Compacted in place (a second copy of the map would double its memory).
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -59,6 +59,14 @@ struct Finished {
   uint32_t observations;
 };
 
+// A run of finished voxels in first-seen order.
+struct List {
+  const Finished* begin;
+  const Finished* end;
+  std::size_t size() const { return static_cast<std::size_t>(end - begin); }
+  const Finished& operator[](std::size_t k) const { return begin[k]; }
+};
+
 // The part of one tile in one shard while scans may still reach it.
 struct TilePart {
   detail::VoxelCells index;
@@ -194,10 +202,13 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
   // tables as finished points, each tile part in first-seen order.
   std::vector<OpenParts> open(kShards);
   for (auto& o : open) o.last_scan = &last_scan;
-  // The finished voxels of each shard, part after part (one growing block of 2 MB pages rather
-  // than a vector of 4 KB pages per part), and where each part lies in it.
-  std::vector<HugeVector<Finished>> finished(kShards);
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> done_parts(kShards);
+  // The finished voxels of each shard, part after part, in chunks of 2 MB pages that are never
+  // reallocated (a vector per part took 4 KB pages, each a page fault; one growing vector would
+  // hold two copies while it grows), and the sorted runs they form (a part, or the piece of it
+  // in one chunk).
+  constexpr std::size_t kChunk = (std::size_t{4} << 20) / sizeof(Finished);
+  std::vector<std::vector<HugeVector<Finished>>> chunks(kShards);
+  std::vector<std::vector<List>> runs(kShards);
   const auto finish = [&](uint64_t shard, std::size_t next_scan) {
     auto& parts = open[shard].parts;
     for (auto it = parts.begin(); it != parts.end();) {
@@ -205,10 +216,20 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
         ++it;
         continue;
       }
-      HugeVector<Finished>& done = finished[shard];
-      done_parts[shard].emplace_back(done.size(), done.size() + it->second.cells.size());
-      for (const Cell& c : it->second.cells)
-        done.push_back({c.first_seen, (c.sum / c.count).cast<float>(), c.observations});
+      const auto& cells = it->second.cells;
+      for (std::size_t k = 0; k < cells.size();) {
+        if (chunks[shard].empty() || chunks[shard].back().size() == kChunk) {
+          chunks[shard].emplace_back();
+          chunks[shard].back().reserve(kChunk);
+        }
+        HugeVector<Finished>& chunk = chunks[shard].back();
+        const Finished* begin = chunk.data() + chunk.size();
+        for (; k < cells.size() && chunk.size() < kChunk; ++k) {
+          const Cell& c = cells[k];
+          chunk.push_back({c.first_seen, (c.sum / c.count).cast<float>(), c.observations});
+        }
+        runs[shard].push_back({begin, chunk.data() + chunk.size()});
+      }
       it = parts.erase(it);
     }
   };
@@ -236,16 +257,8 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
 
   // Merge the finished tile parts by first sighting (each part is in first-seen order), in
   // parallel over ranges of first scans: a range's voxels take consecutive places in the map.
-  struct List {
-    const Finished* begin;
-    const Finished* end;
-    std::size_t size() const { return static_cast<std::size_t>(end - begin); }
-    const Finished& operator[](std::size_t k) const { return begin[k]; }
-  };
   std::vector<List> lists;
-  for (uint64_t shard = 0; shard < kShards; ++shard)
-    for (const auto& [b, e] : done_parts[shard])
-      lists.push_back({finished[shard].data() + b, finished[shard].data() + e});
+  for (const auto& shard : runs) lists.insert(lists.end(), shard.begin(), shard.end());
   constexpr std::size_t kRanges = 16;
   // from[r][l]: the first entry of list l first seen in scan range r or later.
   std::vector<std::vector<std::size_t>> from(kRanges + 1, std::vector<std::size_t>(lists.size()));

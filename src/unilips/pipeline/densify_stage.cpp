@@ -250,7 +250,7 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
   };
   // Frames stream through a pipeline (frame_stream.hpp), their scores added in frame order
   // (deterministic). The pool is emptied every kPoolFrames frames.
-  constexpr std::size_t kInFlight = 4, kPoolFrames = 8;
+  constexpr std::size_t kInFlight = 2, kPoolFrames = 8;  // 2: each frame holds tens of MB
   std::vector<FrameProducts> slots(kInFlight);  // frame i's products: slot i % kInFlight
   const auto makeFrame = [&](std::size_t i) {
     slots[i % kInFlight] = FrameProducts();

@@ -124,19 +124,20 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
 }
 
 // A frame's working memory, taken from a pool for the frame's task and given back after it:
-// the buffers (tens of MB) are reused from frame to frame instead of faulted in afresh, and the
-// free ones are dropped every 8 frames, so that buffers grown for the largest frame of a long
-// drive are not held for all the others (1000 frames: 1279 MB peak when kept for the whole
-// stage). A
-// pool, not thread-local storage: a thread waiting inside a frame's nested parallel loop may run
-// another frame.
+// the buffers (tens of MB) are reused from frame to frame instead of faulted in afresh, and each
+// set is freed after serving kFramesPerBuffers frames, so that buffers grown for the largest
+// frame of a long drive are not held for all the others (1000 frames: 1279 MB peak when kept
+// for the whole stage). A pool, not thread-local storage: a thread waiting inside a frame's
+// nested parallel loop may run another frame.
 struct FrameBuffers {
   densify::DenseFrameWorkspace work;
   densify::DenseFrame frame;
+  int frames = 0;  // frames served
 };
 
 class BufferPool {
  public:
+  static constexpr int kFramesPerBuffers = 8;
   std::unique_ptr<FrameBuffers> take() {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (free_.empty()) return std::make_unique<FrameBuffers>();
@@ -145,12 +146,9 @@ class BufferPool {
     return b;
   }
   void giveBack(std::unique_ptr<FrameBuffers> b) {
+    if (++b->frames >= kFramesPerBuffers) return;  // freed here, outside the lock
     const std::lock_guard<std::mutex> lock(mutex_);
     free_.push_back(std::move(b));
-  }
-  void clear() {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    free_.clear();
   }
 
  private:
@@ -249,8 +247,8 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     pool.giveBack(std::move(buffers));
   };
   // Frames stream through a pipeline (frame_stream.hpp), their scores added in frame order
-  // (deterministic). The pool is emptied every kPoolFrames frames.
-  constexpr std::size_t kInFlight = 2, kPoolFrames = 8;  // 2: each frame holds tens of MB
+  // (deterministic).
+  constexpr std::size_t kInFlight = 4;
   std::vector<FrameProducts> slots(kInFlight);  // frame i's products: slot i % kInFlight
   const auto makeFrame = [&](std::size_t i) {
     slots[i % kInFlight] = FrameProducts();
@@ -265,7 +263,6 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
       dense_eval.add(p.dense_depth[k]);
       raw_eval.add(p.raw_depth[k]);
     }
-    if ((i + 1) % kPoolFrames == 0) pool.clear();
     if (progress) progress("densify", static_cast<int>(i + 1), static_cast<int>(n));
   };
   streamFrames(n, kInFlight, makeFrame, addFrame);

@@ -4,19 +4,14 @@
 #include <random>
 #include <stdexcept>
 
+#include "../support/random_cloud.hpp"
 #include "unilips/core/map_index.hpp"
 
 using unilips::core::MapIndex;
 
 namespace {
 
-std::vector<Eigen::Vector3f> randomCloud(int n, float half, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-half, half);
-  std::vector<Eigen::Vector3f> pts(static_cast<std::size_t>(n));
-  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
-  return pts;
-}
+using unilips::test::randomCloud;
 
 // The reference: smallest squared distance, then smallest index, within max_dist.
 int bruteNearest(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& q, float max_d) {

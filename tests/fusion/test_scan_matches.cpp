@@ -1,23 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <limits>
-#include <random>
 
+#include "../support/random_cloud.hpp"
 #include "unilips/fusion/map_index.hpp"
 
 using unilips::fusion::MapIndex;
-
-namespace {
-
-std::vector<Eigen::Vector3f> randomCloud(int n, float half, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-half, half);
-  std::vector<Eigen::Vector3f> pts(static_cast<std::size_t>(n));
-  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
-  return pts;
-}
-
-}  // namespace
+using unilips::test::randomCloud;
 
 // matchScan() is nearest() of every scan point moved by the pose; within() narrows the radius.
 TEST(ScanMatches, MatchScanIsNearestPerPoint) {

@@ -1,6 +1,7 @@
 #include "unilips/pipeline/image_stage.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -100,9 +101,7 @@ ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& 
   std::vector<Frame> frames(kInFlight);
   double lift_s = 0, eval_s = 0;  // task time of all frames
 
-  const auto makeFrame = [&](std::size_t i) {
-    Frame& f = frames[i % kInFlight];
-    f = Frame{};
+  const auto makeFrameIsolated = [&](Frame& f, std::size_t i) {
     try {
       const auto t0 = std::chrono::steady_clock::now();
       std::vector<cv::Mat> maps(seq.cameras().size());
@@ -140,6 +139,13 @@ ImageStageResult runImageStage(const io::Sequence& seq, const core::ScanSource& 
     } catch (...) {
       f.error = std::current_exception();
     }
+  };
+  // Isolated: a thread waiting inside a frame's nested parallel work (OpenCV's filters run on
+  // TBB) must not start another frame, which would take the same thread's workspace.
+  const auto makeFrame = [&](std::size_t i) {
+    Frame& f = frames[i % kInFlight];
+    f = Frame{};
+    tbb::this_task_arena::isolate([&] { makeFrameIsolated(f, i); });
   };
 
   const auto addFrame = [&](std::size_t i) {

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
@@ -14,6 +16,7 @@
 #include "unilips/io/image_png.hpp"
 #include "unilips/io/sequence.hpp"
 #include "unilips/pipeline/image_stage.hpp"
+#include "unilips/pipeline/label_source.hpp"
 #include "unilips/pipeline/lidar_branch.hpp"
 #include "unilips/sim/ground_truth.hpp"
 #include "unilips/sim/simulator.hpp"
@@ -127,6 +130,36 @@ TEST(ImageStage, NoLabelSourceSkipsTheStage) {
   config.labels.source = "magic";
   EXPECT_THROW(pipeline::runImageStage(*seq, core::InMemoryScans(), *seq->referencePoses(), config),
                std::invalid_argument);
+}
+
+// The ensemble comes from the f_seg plugin: a plugin that is missing, or a file that is not one,
+// is an error naming what was tried (the plugin loading itself: tests/fseg/test_label_source).
+TEST(ImageStage, AnEnsembleWithoutItsPluginIsAnErrorNamingThePathTried) {
+  const Drive& d = simulatedDrive();
+  const auto seq = io::openSequence(d.dir);
+  pipeline::LabelSourceConfig config;
+  config.source = "ensemble";
+  config.ensemble_files.mask_generator = d.dir / "masks.pt";
+  config.ensemble_files.closed_set = {{d.dir / "closed.pt", d.dir / "table.yaml"}};
+  config.ensemble_files.vocabulary = d.dir / "vocabulary.yaml";
+  const fs::path missing = d.dir / "no_plugin.so", not_elf = d.dir / "not_a_plugin.so";
+  { std::ofstream(not_elf) << "not a shared object"; }
+  const auto messageWith = [&](const fs::path& plugin) {
+    ::setenv("UNILIPS_FSEG_PLUGIN", plugin.c_str(), 1);
+    std::string message;
+    try {
+      pipeline::makeLabelSource(config, *seq);
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+    ::unsetenv("UNILIPS_FSEG_PLUGIN");
+    return message;
+  };
+  const std::string m1 = messageWith(missing), m2 = messageWith(not_elf);
+  EXPECT_NE(m1.find(missing.string() + ": not found"), std::string::npos) << m1;
+  EXPECT_NE(m1.find("UNILIPS_FSEG_PLUGIN"), std::string::npos) << m1;
+  EXPECT_NE(m2.find(not_elf.string() + ": "), std::string::npos) << m2;
+  EXPECT_EQ(m2.find("not found"), std::string::npos) << m2;  // dlopen's reason instead
 }
 
 // Label maps from another tool in another label space: 8-bit Cityscapes train ids, mapped by

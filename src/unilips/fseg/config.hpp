@@ -1,8 +1,27 @@
 #pragma once
 // Parameters of the f_seg ensemble (paper §3.2, docs/fseg.md). Plain struct, in-class defaults,
-// units in comments; YAML keys map 1:1 to the field names.
+// units in comments; YAML keys map 1:1 to the field names. The files of the ensemble are named
+// here too, so that a caller can describe an ensemble without LibTorch's headers or library.
+#include <filesystem>
+#include <vector>
 
 namespace unilips::fseg {
+
+struct ClosedSetFiles {
+  std::filesystem::path model;        // TorchScript, closed_set_segmenter.hpp contract
+  std::filesystem::path label_table;  // io::readLabelTable YAML
+};
+
+struct EnsembleFiles {
+  std::filesystem::path mask_generator;         // required
+  std::vector<ClosedSetFiles> closed_set;       // at least one
+  std::filesystem::path captioner;              // optional (empty: none)
+  std::filesystem::path image_text_scorer;      // optional (empty: none)
+  std::filesystem::path text_embeddings;        // required with image_text_scorer
+  std::filesystem::path pixel_scorer;           // optional (empty: none)
+  std::filesystem::path pixel_text_embeddings;  // empty: the same file as text_embeddings
+  std::filesystem::path vocabulary;             // required
+};
 
 struct EnsembleConfig {
   // Shortlist length after the image-text scorer re-ranks the candidates (paper: k = 3).

@@ -21,22 +21,6 @@
 
 namespace unilips::fseg {
 
-struct ClosedSetFiles {
-  std::filesystem::path model;        // TorchScript, closed_set_segmenter.hpp contract
-  std::filesystem::path label_table;  // io::readLabelTable YAML
-};
-
-struct EnsembleFiles {
-  std::filesystem::path mask_generator;         // required
-  std::vector<ClosedSetFiles> closed_set;       // at least one
-  std::filesystem::path captioner;              // optional (empty: none)
-  std::filesystem::path image_text_scorer;      // optional (empty: none)
-  std::filesystem::path text_embeddings;        // required with image_text_scorer
-  std::filesystem::path pixel_scorer;           // optional (empty: none)
-  std::filesystem::path pixel_text_embeddings;  // empty: the same file as text_embeddings
-  std::filesystem::path vocabulary;             // required
-};
-
 // A TorchScript module file. Throws io::InputError when missing or not loadable.
 ScriptModule loadScriptModule(const std::filesystem::path& path);
 // The vocabulary YAML above. Throws io::InputError on a missing or malformed file.

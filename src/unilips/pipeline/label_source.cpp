@@ -43,24 +43,6 @@ cv::Mat FolderLabelSource::labels(std::size_t camera, std::size_t frame) const {
   return image::mapLabelImage(raw, table_);
 }
 
-EnsembleLabelSource::EnsembleLabelSource(fseg::Ensemble ensemble, const io::Sequence& seq)
-    : ensemble_(std::move(ensemble)), seq_(seq) {
-  if (seq_.cameras().empty())
-    throw io::InputError(seq_.root(), "labels2d.source is ensemble but the log has no cameras");
-}
-
-cv::Mat EnsembleLabelSource::labels(std::size_t camera, std::size_t frame) const {
-  const cv::Mat bgr = seq_.image(camera, frame);  // throws InputError naming the image
-  const core::Camera& cam = seq_.cameras().at(camera);
-  if (bgr.cols != cam.width || bgr.rows != cam.height)
-    throw io::InputError(seq_.root(), cam.name + " image " + seq_.frameName(frame) + " is " +
-                                          std::to_string(bgr.cols) + "x" +
-                                          std::to_string(bgr.rows) + ", the calibration says " +
-                                          std::to_string(cam.width) + "x" +
-                                          std::to_string(cam.height));
-  return ensemble_.segment(bgr);
-}
-
 std::unique_ptr<LabelSource> makeLabelSource(const LabelSourceConfig& config,
                                              const io::Sequence& seq) {
   const fs::path simulated = seq.root() / "seg2d";
@@ -85,8 +67,7 @@ std::unique_ptr<LabelSource> makeLabelSource(const LabelSourceConfig& config,
       throw std::invalid_argument(
           "labels2d.source is ensemble but the config's fseg: section does not name "
           "mask_generator, closed_set and vocabulary (see config/default.yaml, docs/fseg.md)");
-    return std::make_unique<EnsembleLabelSource>(
-        fseg::loadEnsemble(config.ensemble_files, config.ensemble), seq);
+    return loadEnsembleSource(config, seq);
   }
   throw std::invalid_argument("labels2d.source: unknown source '" + config.source +
                               "' (auto, folder, simulator, ensemble or none)");

@@ -3,7 +3,9 @@
 //   folder     PNG label maps computed elsewhere, <folder>/<camera>/<frame>.png, 8- or 16-bit
 //              class ids in any label space, mapped to SemanticKITTI by a label table;
 //   ensemble   the f_seg ensemble (§3.2) run here on the log's camera images, from TorchScript
-//              models (fseg::loadEnsemble; docs/fseg.md); its maps are written to OUT/seg2d;
+//              models (fseg::loadEnsemble; docs/fseg.md); its maps are written to OUT/seg2d.
+//              It lives in a plugin (libunilips_fseg_plugin.so, see loadEnsembleSource), so
+//              that LibTorch is loaded only by the runs that use it;
 //   simulator  the simulated segmenter's maps that `unilips simulate` writes (INPUT/seg2d),
 //              already SemanticKITTI ids;
 //   auto       simulator when INPUT/seg2d exists, otherwise none;
@@ -16,7 +18,6 @@
 
 #include "unilips/core/label_table.hpp"
 #include "unilips/fseg/config.hpp"
-#include "unilips/fseg/loader.hpp"
 #include "unilips/io/sequence.hpp"
 
 namespace unilips::pipeline {
@@ -61,17 +62,22 @@ class FolderLabelSource : public LabelSource {
   const io::Sequence& seq_;
 };
 
-// The f_seg ensemble on the log's images (BGR from io::Sequence::image).
-class EnsembleLabelSource : public LabelSource {
- public:
-  EnsembleLabelSource(fseg::Ensemble ensemble, const io::Sequence& seq);
-  std::string describe() const override { return "f_seg ensemble"; }
-  cv::Mat labels(std::size_t camera, std::size_t frame) const override;
-  bool computed() const override { return true; }
+// The ensemble source from the f_seg plugin (a shared module loaded on first use and kept for
+// the process's life). The plugin is looked for at $UNILIPS_FSEG_PLUGIN when that is set, else
+// beside the running executable, else where the build put it. Throws std::runtime_error when
+// it cannot be loaded (naming the paths tried), and whatever the plugin reports: io::InputError
+// naming a model, table or vocabulary file, std::invalid_argument on a bad configuration.
+std::unique_ptr<LabelSource> loadEnsembleSource(const LabelSourceConfig& config,
+                                                const io::Sequence& seq);
 
- private:
-  fseg::Ensemble ensemble_;
-  const io::Sequence& seq_;
+// The plugin's side of the call, for fseg_plugin/ (C linkage, looked up by kPluginEntry): the
+// new source, or nullptr with `error` filled (exceptions do not cross the module boundary).
+struct PluginError {
+  enum class Kind { none, input, invalid_argument, runtime } kind = Kind::none;
+  std::filesystem::path path;  // kind input: the file named
+  std::string message;         // kind input: the problem; otherwise what()
 };
+using PluginEntry = LabelSource* (*)(const LabelSourceConfig&, const io::Sequence&, PluginError&);
+inline constexpr const char* kPluginEntry = "unilips_fseg_label_source";
 
 }  // namespace unilips::pipeline

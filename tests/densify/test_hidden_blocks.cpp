@@ -119,6 +119,26 @@ TEST(HiddenBlocks, TheDenseFrameIsTheSameAsWithEveryMapPointCulled) {
       EXPECT_TRUE(got.map.points_sensor == want.map.points_sensor);
       EXPECT_EQ(got.map.labels, want.map.labels);
       EXPECT_EQ(got.occluder_visible, want.occluder_visible);
+      // Appended straight into a caller's buffers: what they held stays in front, untouched.
+      std::vector<Eigen::Vector3f> points(3, Eigen::Vector3f(1.f, 2.f, 3.f));
+      std::vector<uint16_t> labels(3, 7), no_labels(2, 9);
+      std::vector<uint8_t> mask(5, 1);
+      map.gatherVisible(T, config.max_range_m, raw, culling, nullptr, points, &labels, mask);
+      ASSERT_EQ(points.size(), 3 + want.map.points_sensor.size());
+      EXPECT_TRUE(std::equal(points.begin() + 3, points.end(), want.map.points_sensor.begin()));
+      EXPECT_TRUE(std::all_of(points.begin(), points.begin() + 3, [](const Eigen::Vector3f& p) {
+        return p == Eigen::Vector3f(1.f, 2.f, 3.f);
+      }));
+      EXPECT_EQ(labels, [&] {
+        std::vector<uint16_t> l(3, 7);
+        l.insert(l.end(), want.map.labels.begin(), want.map.labels.end());
+        return l;
+      }());
+      EXPECT_EQ(mask, want.occluder_visible);
+      points.resize(1);
+      map.gatherVisible(T, config.max_range_m, raw, culling, nullptr, points, nullptr, mask);
+      EXPECT_EQ(points.size(), 1 + want.map.points_sensor.size());
+      EXPECT_EQ(no_labels, std::vector<uint16_t>(2, 9));
       // With the raw scan's free space, tested from the culling's bins on one path and from
       // the points on the other.
       const RawScanBins free_space(raw, SeenThroughConfig{}, culling);
@@ -149,6 +169,13 @@ TEST(HiddenBlocks, WithoutCullingNothingIsLeftOut) {
   EXPECT_EQ(all.map.indices, map.gather(T, 250.0).indices);
   EXPECT_EQ(std::count(all.occluder_visible.begin(), all.occluder_visible.end(), 1),
             static_cast<std::ptrdiff_t>(rawScan(c, T).size()));
+  // Appended after what the caller's buffer holds, on this path too.
+  std::vector<Eigen::Vector3f> points(2, Eigen::Vector3f(1.f, 2.f, 3.f));
+  std::vector<uint8_t> mask;
+  map.gatherVisible(T, 250.0, rawScan(c, T), none, nullptr, points, nullptr, mask);
+  EXPECT_EQ(points.size(), 2 + all.map.points_sensor.size());
+  EXPECT_TRUE(std::equal(points.begin() + 2, points.end(), all.map.points_sensor.begin()));
+  EXPECT_EQ(mask, all.occluder_visible);
   CullingConfig bad;
   bad.azimuth_bin_deg = 0.0;
   EXPECT_THROW(map.gatherVisible(T, 250.0, {}, bad), std::invalid_argument);

@@ -10,19 +10,6 @@
 namespace unilips::densify {
 namespace {
 
-// Appends the points of `src` flagged in mask[offset + i] to `out` with the given source.
-void appendVisible(const std::vector<Eigen::Vector3f>& src, const std::vector<uint16_t>& labels,
-                   const std::vector<uint8_t>& mask, std::size_t offset, PointSource source,
-                   DenseFrame& out) {
-  for (std::size_t i = 0; i < src.size(); ++i) {
-    if (!mask[offset + i]) continue;
-    out.points.push_back(src[i]);
-    out.intensity.push_back(0.f);
-    out.labels.push_back(labels[i]);
-    out.source.push_back(static_cast<uint8_t>(source));
-  }
-}
-
 // Reserves room for n elements with an eighth to spare when it must grow: the frames of a drive
 // grow by a little, frame after frame, and an exact reservation would move the buffer each time.
 template <typename T>
@@ -61,69 +48,75 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
     free_space->reset(raw_points);
   else
     free_space.emplace(raw_points, config.seen_through, config.culling);
-  std::vector<Eigen::Vector3f>& object_points = work.object_points;
+  // Raw and object points occlude; every point takes part in r_min, and the mask of the raw
+  // points is ignored (real returns are always kept). The object points kept go straight after
+  // the raw ones.
+  std::vector<Eigen::Vector3f>& occluders = work.occluders;
   std::vector<uint16_t>& object_labels = work.object_labels;
-  object_points.clear(), object_labels.clear();
+  std::size_t n_objects = 0;
+  for (const PlacedObject& o : objects) n_objects += o.points_object.size();
+  occluders.clear(), object_labels.clear();
+  reserveFor(occluders, n_raw + n_objects);
+  occluders.insert(occluders.end(), raw_points.begin(), raw_points.end());
   const double r2 = config.max_range_m * config.max_range_m;
   for (const PlacedObject& o : objects) {
     for (const Eigen::Vector3f& p : o.points_object) {
       const Eigen::Vector3d q = o.T_sensor_object * p.cast<double>();
       if (!(q.squaredNorm() <= r2)) continue;
       if (free_space && free_space->seenThrough(q.cast<float>())) continue;
-      object_points.push_back(q.cast<float>());
+      occluders.push_back(q.cast<float>());
       object_labels.push_back(o.label);
     }
   }
-  // Raw and object points occlude; every point takes part in r_min, and the mask of the raw
-  // points is ignored (real returns are always kept).
-  std::vector<Eigen::Vector3f>& occluders = work.occluders;
-  occluders.clear();
-  reserveFor(occluders, n_raw + object_points.size());
-  occluders.insert(occluders.end(), raw_points.begin(), raw_points.end());
-  occluders.insert(occluders.end(), object_points.begin(), object_points.end());
   const RawScanBins* seen = free_space ? &*free_space : nullptr;
-  CulledCrop& culled = work.culled;
-  if (config.skip_hidden_blocks)
-    map.gatherVisible(T_world_lidar, config.max_range_m, occluders, config.culling, seen, culled);
-  else
+
+  // The raw points, then the visible map points (gathered straight into out), then the visible
+  // object points.
+  out.points.clear(), out.intensity.clear(), out.labels.clear(), out.source.clear();
+  out.points.assign(raw_points.begin(), raw_points.end());
+  if (!config.points_only) {
+    if (raw_labels.empty())
+      out.labels.assign(n_raw, 0);
+    else
+      out.labels.assign(raw_labels.begin(), raw_labels.end());
+  }
+  std::vector<uint16_t>* map_labels = config.points_only ? nullptr : &out.labels;
+  std::vector<uint8_t>& occluder_visible = work.occluder_visible;
+  if (config.skip_hidden_blocks) {
+    map.gatherVisible(T_world_lidar, config.max_range_m, occluders, config.culling, seen,
+                      out.points, map_labels, occluder_visible);
+  } else {
+    CulledCrop& culled = work.culled;
     culled =
         cullCrop(map.gather(T_world_lidar, config.max_range_m), occluders, config.culling, seen);
-
-  const std::size_t kept =
-      n_raw + culled.map.points_sensor.size() +
-      static_cast<std::size_t>(
-          std::count(culled.occluder_visible.begin() + n_raw, culled.occluder_visible.end(), 1));
-  out.points.clear(), out.intensity.clear(), out.labels.clear(), out.source.clear();
-  const auto& m = culled.map;
-  if (config.points_only) {
-    reserveFor(out.points, kept);
-    out.points.assign(raw_points.begin(), raw_points.end());
+    const auto& m = culled.map;
     out.points.insert(out.points.end(), m.points_sensor.begin(), m.points_sensor.end());
-    for (std::size_t i = 0; i < object_points.size(); ++i)
-      if (culled.occluder_visible[n_raw + i]) out.points.push_back(object_points[i]);
-    return;
+    if (map_labels) map_labels->insert(map_labels->end(), m.labels.begin(), m.labels.end());
+    occluder_visible.assign(culled.occluder_visible.begin(), culled.occluder_visible.end());
   }
-  reserveFor(out.points, kept);
-  reserveFor(out.intensity, kept);
-  reserveFor(out.labels, kept);
-  reserveFor(out.source, kept);
-  out.points.assign(raw_points.begin(), raw_points.end());
-  if (raw_intensity.empty())
-    out.intensity.assign(n_raw, 0.f);
-  else
-    out.intensity.assign(raw_intensity.begin(), raw_intensity.end());
-  if (raw_labels.empty())
-    out.labels.assign(n_raw, 0);
-  else
-    out.labels.assign(raw_labels.begin(), raw_labels.end());
-  out.source.assign(n_raw, static_cast<uint8_t>(PointSource::raw));
-  out.points.insert(out.points.end(), m.points_sensor.begin(), m.points_sensor.end());
-  out.intensity.resize(out.intensity.size() + m.points_sensor.size(), 0.f);
-  out.labels.insert(out.labels.end(), m.labels.begin(), m.labels.end());
-  out.source.resize(out.source.size() + m.points_sensor.size(),
-                    static_cast<uint8_t>(PointSource::map));
-  appendVisible(object_points, object_labels, culled.occluder_visible, n_raw, PointSource::object,
-                out);
+  const std::size_t n_map = out.points.size() - n_raw;
+  if (!config.points_only) {
+    const std::size_t kept =
+        out.points.size() + static_cast<std::size_t>(std::count(occluder_visible.begin() + n_raw,
+                                                                occluder_visible.end(), 1));
+    reserveFor(out.intensity, kept);
+    reserveFor(out.source, kept);
+    if (raw_intensity.empty())
+      out.intensity.assign(n_raw, 0.f);
+    else
+      out.intensity.assign(raw_intensity.begin(), raw_intensity.end());
+    out.intensity.resize(n_raw + n_map, 0.f);
+    out.source.assign(n_raw, static_cast<uint8_t>(PointSource::raw));
+    out.source.resize(n_raw + n_map, static_cast<uint8_t>(PointSource::map));
+  }
+  for (std::size_t i = 0; i < object_labels.size(); ++i) {
+    if (!occluder_visible[n_raw + i]) continue;
+    out.points.push_back(occluders[n_raw + i]);
+    if (config.points_only) continue;
+    out.intensity.push_back(0.f);
+    out.labels.push_back(object_labels[i]);
+    out.source.push_back(static_cast<uint8_t>(PointSource::object));
+  }
 }
 
 }  // namespace unilips::densify

@@ -65,9 +65,10 @@ DenseFrame densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_wo
 // concurrent call): a frame's buffers run to tens of MB, and fresh ones cost more in page faults
 // than the culling itself.
 struct DenseFrameWorkspace {
-  std::vector<Eigen::Vector3f> object_points, occluders;
+  std::vector<Eigen::Vector3f> occluders;  // the raw points, then the object points kept
   std::vector<uint16_t> object_labels;
-  CulledCrop culled;
+  std::vector<uint8_t> occluder_visible;
+  CulledCrop culled;  // only with skip_hidden_blocks false (the map points go straight to out)
   std::optional<RawScanBins> free_space;
 };
 

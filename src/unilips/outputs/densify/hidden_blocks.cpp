@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "unilips/outputs/densify/seen_through.hpp"
 #include "unilips/outputs/densify/spherical_bins.hpp"
@@ -21,7 +22,7 @@ constexpr uint32_t kNoBin = std::numeric_limits<uint32_t>::max();
 constexpr long kMaxTestedBins = 4096;
 
 // The r_min grid of the culling, filled as points are added (one per calling thread, reused:
-// 1.6 M bins at the default 0.2 deg), and each added point's bin and range.
+// 1.6 M bins at the default 0.2 deg), and each added point's bin.
 class RangeGrid {
  public:
   RangeGrid(const detail::BinGrid& grid, const CullingConfig& c)
@@ -31,17 +32,14 @@ class RangeGrid {
     r_min_->assign(grid.size(), kInf);
   }
   // Adds sensor-frame points q[0, n) exactly as visibleMask bins them (their bins found four at
-  // a time, BinGrid::binsOf); each one's bin (kNoBin: it takes no part) and range are appended
-  // to `bin` and `range`.
-  void addAll(const Eigen::Vector3f* q, std::size_t n, std::vector<uint32_t>& bin,
-              std::vector<float>& range) {
+  // a time, BinGrid::binsOf); each one's bin is appended to `bin` (kNoBin: it takes no part).
+  // Its range is not kept: q.norm() gives it again, to the bit.
+  void addAll(const Eigen::Vector3f* q, std::size_t n, std::vector<uint32_t>& bin) {
     const std::size_t first = bin.size();
     bin.resize(first + n);
-    range.resize(first + n);
     grid_.binsOf(q, n, bin.data() + first);
     for (std::size_t k = 0; k < n; ++k) {
       const float r = q[k].norm();
-      range[first + k] = r;
       if (!(std::isfinite(r) && r >= min_range_)) {
         bin[first + k] = kNoBin;
         continue;
@@ -101,25 +99,49 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
                                    const std::vector<Eigen::Vector3f>& occluders_sensor,
                                    const CullingConfig& culling, const RawScanBins* free_space,
                                    CulledCrop& out) const {
+  out.map.points_sensor.clear(), out.map.labels.clear(), out.map.indices.clear();
+  appendVisible(T_world_lidar, max_range_m, occluders_sensor, culling, free_space,
+                out.map.points_sensor, &out.map.labels, &out.map.indices, out.occluder_visible);
+}
+
+void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
+                                   const std::vector<Eigen::Vector3f>& occluders_sensor,
+                                   const CullingConfig& culling, const RawScanBins* free_space,
+                                   std::vector<Eigen::Vector3f>& points,
+                                   std::vector<uint16_t>* labels,
+                                   std::vector<uint8_t>& occluder_visible) const {
+  appendVisible(T_world_lidar, max_range_m, occluders_sensor, culling, free_space, points, labels,
+                nullptr, occluder_visible);
+}
+
+void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
+                                   const std::vector<Eigen::Vector3f>& occluders_sensor,
+                                   const CullingConfig& culling, const RawScanBins* free_space,
+                                   std::vector<Eigen::Vector3f>& points,
+                                   std::vector<uint16_t>* labels, std::vector<uint32_t>* indices,
+                                   std::vector<uint8_t>& occluder_visible) const {
   const double alpha = culling.rule == CullingRule::adaptive ? culling.alpha : 0.0;
   if (culling.rule == CullingRule::none || !(alpha < 1.0)) {
-    out = cullCrop(gather(T_world_lidar, max_range_m), occluders_sensor, culling, free_space);
+    CulledCrop c =
+        cullCrop(gather(T_world_lidar, max_range_m), occluders_sensor, culling, free_space);
+    points.insert(points.end(), c.map.points_sensor.begin(), c.map.points_sensor.end());
+    if (labels) labels->insert(labels->end(), c.map.labels.begin(), c.map.labels.end());
+    if (indices) indices->insert(indices->end(), c.map.indices.begin(), c.map.indices.end());
+    occluder_visible = std::move(c.occluder_visible);
     return;
   }
   visibleMask({}, culling);  // the same configuration errors as the culling itself
-  out.map.points_sensor.clear(), out.map.labels.clear(), out.map.indices.clear();
   const detail::BinGrid grid(culling);
   RangeGrid r_min(grid, culling);
-  // Per point taken (occluders first): its bin, range and, for map points, sorted index (the
-  // sensor-frame point is computed again for the visible ones: 12 bytes less per point, tens of
-  // MB per thread on a long drive), and one block's sensor-frame points. Kept by the calling
-  // thread across calls; nothing below waits on TBB, so no other call can run on this thread in
-  // the meantime and share them.
-  thread_local std::vector<uint32_t> bin, taken_index;
-  thread_local std::vector<float> range;
+  // Per point taken (occluders first) its bin, and one block's sensor-frame points. Kept by the
+  // calling thread across calls; nothing below waits on TBB, so no other call can run on this
+  // thread in the meantime and share them. Only the bin is kept per point (4 bytes; millions of
+  // points on a long drive): the last pass walks the kept blocks again and recomputes each
+  // taken point's sensor-frame point and range, bit for bit as the first pass did.
+  thread_local std::vector<uint32_t> bin;
   thread_local std::vector<Eigen::Vector3f> block_points;
-  bin.clear(), range.clear(), taken_index.clear();
-  r_min.addAll(occluders_sensor.data(), occluders_sensor.size(), bin, range);
+  bin.clear();
+  r_min.addAll(occluders_sensor.data(), occluders_sensor.size(), bin);
   const double base = cullingTolerance(culling, 0.0);
 
   // The blocks that may hold points within range, nearest possible range first.
@@ -147,49 +169,60 @@ void StaticMapTiles::gatherVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   // Nearest first: a block hidden in every bin it can reach (with a margin for rounding) is
   // culled whole by the rule -- its points lie farther than r_min + T(r) everywhere, and the
   // final r_min is at most the one seen here -- and cannot lower an r_min: it is skipped.
-  // The sensor-frame point of sorted map point k, as gather() computes it.
-  const auto toSensor = [&](uint32_t k) {
-    return (R_lidar_world * (points_[k].cast<double>() - t)).cast<float>().eval();
+  // The sensor-frame point of sorted map point k (d = its offset from t), as gather() computes
+  // it; a block within range whole (1 mm to spare) needs no test per point.
+  const auto toSensor = [&](const Eigen::Vector3d& d) {
+    return (R_lidar_world * d).cast<float>().eval();
   };
-  thread_local std::vector<std::pair<uint32_t, uint32_t>> kept;  // (block, first point taken)
+  const auto taken = [&](const Eigen::Vector3d& d, bool whole) {
+    return whole || d.squaredNorm() <= r2;
+  };
+  struct Kept {
+    uint32_t block, first;  // first: the bin of its first point taken (after the occluders')
+    bool whole;
+    bool operator<(const Kept& o) const { return block < o.block; }
+  };
+  thread_local std::vector<Kept> kept;
   kept.clear();
   for (const Candidate& c : order) {
     const Block& block = blocks_[c.block];
     const double nearest = std::max(0.0, c.nearest_m);
     const double limit = (1.0 - alpha) * nearest - base - 1e-3 * (1.0 + nearest);
     if (limit > 0 && r_min.allBelow(c.centre_sensor, block.radius_m, limit)) continue;
-    kept.emplace_back(c.block, static_cast<uint32_t>(taken_index.size()));
-    // A block within range whole (1 mm to spare) needs no test per point.
     const bool whole = c.centre_sensor.norm() + block.radius_m <= max_range_m - 1e-3;
+    kept.push_back({c.block, static_cast<uint32_t>(bin.size()), whole});
     block_points.clear();
     for (uint32_t k = block.begin; k < blockEnd(c.block); ++k) {
       const Eigen::Vector3d d = points_[k].cast<double>() - t;
-      if (!whole && !(d.squaredNorm() <= r2)) continue;
-      taken_index.push_back(k);
-      block_points.push_back(toSensor(k));
+      if (taken(d, whole)) block_points.push_back(toSensor(d));
     }
-    r_min.addAll(block_points.data(), block_points.size(), bin, range);
+    r_min.addAll(block_points.data(), block_points.size(), bin);
   }
 
   // The rule with the final r_min, exactly as visibleMask evaluates it.
   const auto a = static_cast<float>(alpha), b = static_cast<float>(base);
-  const auto visible = [&](std::size_t j) {
-    return bin[j] != kNoBin && range[j] <= r_min.rMin(bin[j]) + b + a * range[j];
+  const auto visible = [&](uint32_t bn, float range) {
+    return bn != kNoBin && range <= r_min.rMin(bn) + b + a * range;
   };
   const std::size_t n_occluders = occluders_sensor.size();
-  out.occluder_visible.resize(n_occluders);
-  for (std::size_t j = 0; j < n_occluders; ++j) out.occluder_visible[j] = visible(j) ? 1 : 0;
-  // The visible map points in the order of gather(): by block (stored in tile order).
+  occluder_visible.resize(n_occluders);
+  for (std::size_t j = 0; j < n_occluders; ++j)
+    occluder_visible[j] = visible(bin[j], occluders_sensor[j].norm()) ? 1 : 0;
+  // The visible map points in the order of gather(): by block (stored in tile order), the
+  // blocks' points taken again as in the first pass.
   std::sort(kept.begin(), kept.end());
-  for (const auto& [block, first] : kept) {
-    for (uint32_t o = first; o < taken_index.size() && taken_index[o] >= blocks_[block].begin &&
-                             taken_index[o] < blockEnd(block);
-         ++o) {
-      const std::size_t j = n_occluders + o;
-      if (!visible(j) || (free_space && free_space->seenThroughInBin(bin[j], range[j]))) continue;
-      out.map.points_sensor.push_back(toSensor(taken_index[o]));
-      out.map.labels.push_back(labels_[taken_index[o]]);
-      out.map.indices.push_back(original_[taken_index[o]]);
+  for (const Kept& kb : kept) {
+    uint32_t j = kb.first;
+    for (uint32_t k = blocks_[kb.block].begin; k < blockEnd(kb.block); ++k) {
+      const Eigen::Vector3d d = points_[k].cast<double>() - t;
+      if (!taken(d, kb.whole)) continue;
+      const Eigen::Vector3f q = toSensor(d);
+      const uint32_t bn = bin[j++];
+      const float range = q.norm();
+      if (!visible(bn, range) || (free_space && free_space->seenThroughInBin(bn, range))) continue;
+      points.push_back(q);
+      if (labels) labels->push_back(labels_[k]);
+      if (indices) indices->push_back(original_[k]);
     }
   }
 }

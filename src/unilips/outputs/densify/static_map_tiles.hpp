@@ -63,6 +63,15 @@ class StaticMapTiles {
                      const std::vector<Eigen::Vector3f>& occluders_sensor,
                      const CullingConfig& culling, const RawScanBins* free_space,
                      CulledCrop& out) const;
+  // The same, the visible map points (sensor frame, in the same order) appended to `points` and
+  // their labels to `labels` unless it is null, the occluders' mask into `occluder_visible`
+  // (replaced): for a caller that gathers them straight into its own buffer (the dense frame),
+  // without a crop to copy from.
+  void gatherVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
+                     const std::vector<Eigen::Vector3f>& occluders_sensor,
+                     const CullingConfig& culling, const RawScanBins* free_space,
+                     std::vector<Eigen::Vector3f>& points, std::vector<uint16_t>* labels,
+                     std::vector<uint8_t>& occluder_visible) const;
 
   std::size_t size() const { return points_.size(); }
   std::size_t tileCount() const { return tile_keys_.size(); }
@@ -81,6 +90,13 @@ class StaticMapTiles {
     return b < blocks_.size() ? blocks_[b].begin : static_cast<uint32_t>(points_.size());
   }
   uint32_t blockEnd(std::size_t b) const { return blockBegin(b + 1); }
+  // gatherVisible's body: visible map points appended to points, and to labels and indices
+  // unless null.
+  void appendVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
+                     const std::vector<Eigen::Vector3f>& occluders_sensor,
+                     const CullingConfig& culling, const RawScanBins* free_space,
+                     std::vector<Eigen::Vector3f>& points, std::vector<uint16_t>* labels,
+                     std::vector<uint32_t>* indices, std::vector<uint8_t>& occluder_visible) const;
 
   double tile_m_;
   std::vector<Eigen::Vector3f> points_;  // sorted by tile, block, original index

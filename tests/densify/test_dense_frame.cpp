@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -234,6 +235,41 @@ TEST(DenseFrame, AReusedWorkspaceGivesTheFramesOfFreshCalls) {
   }
   EXPECT_GT(sizes[1], sizes[0]);  // the buffers grow, then shrink: 1000, 1050, 1000, 850 points
   EXPECT_LT(sizes[3], sizes[2]);
+}
+
+// An object's points held elsewhere (PlacedObject::points_shared, e.g. a track's cloud less
+// this frame's part) count as if they followed points_object in the object's own vector.
+TEST(DenseFrame, SharedObjectPointsFollowTheObjectsOwn) {
+  const Scene s = scene();
+  const Eigen::Isometry3d T = pose(1000.3, -520.7, 12.1, 0.65, 0.02);
+  const StaticMapTiles map = worldMap(s, T);
+  const std::vector<Eigen::Vector3f>& all = s.object.points_object;
+  ASSERT_GT(all.size(), 100u);
+  PlacedObject split = s.object;  // 30 points of its own, the rest in two parts held elsewhere
+  split.points_object.assign(all.begin(), all.begin() + 30);
+  const std::span<const Eigen::Vector3f> rest(all);
+  split.points_shared = {rest.subspan(30, 50), rest.subspan(80)};
+  PlacedObject shared_only = s.object;
+  shared_only.points_object.clear();
+  shared_only.points_shared = {rest};
+  DenseFrameConfig points_only;
+  points_only.points_only = true;
+  for (const DenseFrameConfig& config : {DenseFrameConfig{}, points_only}) {
+    const DenseFrame want =
+        densifyFrame(map, T, s.raw, s.raw_intensity, s.raw_labels, {s.object}, config);
+    for (const PlacedObject& o : {split, shared_only}) {
+      const DenseFrame got =
+          densifyFrame(map, T, s.raw, s.raw_intensity, s.raw_labels, {o}, config);
+      EXPECT_EQ(got.points, want.points);
+      EXPECT_EQ(got.labels, want.labels);
+      EXPECT_EQ(got.source, want.source);
+    }
+  }
+  // The object is in the frame (its 200 visible points), so the test is not empty.
+  const DenseFrame f =
+      densifyFrame(map, T, s.raw, s.raw_intensity, s.raw_labels, {shared_only}, {});
+  EXPECT_EQ(std::count(f.source.begin(), f.source.end(), static_cast<uint8_t>(PointSource::object)),
+            200);
 }
 
 TEST(DenseFrame, WithoutCullingEverythingInRangeIsKept) {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <span>
+#include <utility>
 
 #include "unilips/core/se3.hpp"
 #include "unilips/io/image_png.hpp"
@@ -25,10 +27,10 @@ Eigen::Isometry3d boxPose(const core::Box3& b) {
 }
 
 // Per track, the moving points of its measured frames inside its box (grown by margin_m), in
-// the box frame, with the frame they came from.
+// the box frame, in frame order: the points of frame runs[j].first start at runs[j].second.
 struct ObjectCloud {
   std::vector<Eigen::Vector3f> points;
-  std::vector<int> frame;
+  std::vector<std::pair<int, std::size_t>> runs;
 };
 
 std::vector<ObjectCloud> objectClouds(const core::ScanSource& scans,
@@ -56,18 +58,20 @@ std::vector<ObjectCloud> objectClouds(const core::ScanSource& scans,
       const Eigen::Isometry3f T_box_lidar = (boxPose(s->box).inverse() * poses[f]).cast<float>();
       const Eigen::Vector3f half = (s->box.size_lwh / 2.0).cast<float>() +
                                    Eigen::Vector3f::Constant(static_cast<float>(margin_m));
+      const std::size_t first = out[t].points.size();
       for (const Eigen::Vector3f& q : movers) {
         const Eigen::Vector3f p = T_box_lidar * q;
         if ((p.cwiseAbs() - half).maxCoeff() > 0) continue;
         out[t].points.push_back(p);
-        out[t].frame.push_back(s->frame);
       }
+      if (out[t].points.size() > first) out[t].runs.emplace_back(s->frame, first);
     });
   }
   return out;
 }
 
-// The tracked objects at frame i: each track alive then, with its points from other frames.
+// The tracked objects at frame i: each track alive then, with its points from other frames
+// (views into its cloud, which must outlive them).
 std::vector<densify::PlacedObject> placedObjects(const std::vector<boxes::Track>& tracks,
                                                  const std::vector<ObjectCloud>& clouds,
                                                  const Eigen::Isometry3d& T_world_lidar, int i) {
@@ -81,9 +85,19 @@ std::vector<densify::PlacedObject> placedObjects(const std::vector<boxes::Track>
     densify::PlacedObject o;
     o.label = tracks[t].label;
     o.T_sensor_object = T_lidar_world * boxPose(it->box);
-    for (std::size_t k = 0; k < clouds[t].points.size(); ++k)
-      if (clouds[t].frame[k] != i) o.points_object.push_back(clouds[t].points[k]);
-    if (!o.points_object.empty()) out.push_back(std::move(o));
+    const std::span<const Eigen::Vector3f> all(clouds[t].points);
+    const auto& runs = clouds[t].runs;
+    const auto own =
+        std::find_if(runs.begin(), runs.end(),
+                     [i](const std::pair<int, std::size_t>& r) { return r.first == i; });
+    if (own == runs.end()) {
+      if (!all.empty()) o.points_shared.push_back(all);
+    } else {  // all but frame i's run
+      const std::size_t end = own + 1 == runs.end() ? all.size() : (own + 1)->second;
+      if (own->second > 0) o.points_shared.push_back(all.subspan(0, own->second));
+      if (end < all.size()) o.points_shared.push_back(all.subspan(end));
+    }
+    if (!o.points_shared.empty()) out.push_back(std::move(o));
   }
   return out;
 }

@@ -54,19 +54,26 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
   std::vector<Eigen::Vector3f>& occluders = work.occluders;
   std::vector<uint16_t>& object_labels = work.object_labels;
   std::size_t n_objects = 0;
-  for (const PlacedObject& o : objects) n_objects += o.points_object.size();
+  for (const PlacedObject& o : objects) {
+    n_objects += o.points_object.size();
+    for (const auto& part : o.points_shared) n_objects += part.size();
+  }
   occluders.clear(), object_labels.clear();
   reserveFor(occluders, n_raw + n_objects);
   occluders.insert(occluders.end(), raw_points.begin(), raw_points.end());
   const double r2 = config.max_range_m * config.max_range_m;
   for (const PlacedObject& o : objects) {
-    for (const Eigen::Vector3f& p : o.points_object) {
-      const Eigen::Vector3d q = o.T_sensor_object * p.cast<double>();
-      if (!(q.squaredNorm() <= r2)) continue;
-      if (free_space && free_space->seenThrough(q.cast<float>())) continue;
-      occluders.push_back(q.cast<float>());
-      object_labels.push_back(o.label);
-    }
+    const auto place = [&](std::span<const Eigen::Vector3f> points) {
+      for (const Eigen::Vector3f& p : points) {
+        const Eigen::Vector3d q = o.T_sensor_object * p.cast<double>();
+        if (!(q.squaredNorm() <= r2)) continue;
+        if (free_space && free_space->seenThrough(q.cast<float>())) continue;
+        occluders.push_back(q.cast<float>());
+        object_labels.push_back(o.label);
+      }
+    };
+    place(o.points_object);
+    for (const auto& part : o.points_shared) place(part);
   }
   const RawScanBins* seen = free_space ? &*free_space : nullptr;
 

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "unilips/outputs/densify/occlusion_culling.hpp"
@@ -18,6 +19,9 @@ namespace unilips::densify {
 // box pose in the sensor frame at this time.
 struct PlacedObject {
   std::vector<Eigen::Vector3f> points_object;
+  // More of its points, after points_object, held elsewhere (a track's accumulated cloud, less
+  // the part from this frame's own scan, without a copy per frame); they must outlive the call.
+  std::vector<std::span<const Eigen::Vector3f>> points_shared;
   Eigen::Isometry3d T_sensor_object = Eigen::Isometry3d::Identity();
   uint16_t label = 0;  // SemanticKITTI id given to every point of the object
 };

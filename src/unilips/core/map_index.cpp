@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "unilips/core/hash.hpp"
 #include "unilips/core/map_index_grid.hpp"
@@ -28,7 +30,17 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
     : cell_m_(cell_m), inv_cell_(1.f / cell_m) {
   if (!(cell_m > 0.f) || !std::isfinite(cell_m))
     throw std::invalid_argument("MapIndex: cell_m must be > 0");
-  std::vector<std::pair<uint64_t, int>> keyed(points.size());
+  // The records are sorted in place (16 bytes per point; a separate sorted copy of (key,
+  // index) pairs took as much again: 130 MB more at the peak for an 8 M-point map). Each record
+  // first carries its cell key in its first 8 bytes (copied in and out with memcpy, never read
+  // as floats), then, sorted by (key, index), its point.
+  static_assert(sizeof(Packed) == 16 && std::is_trivially_copyable_v<Packed>);
+  const auto keyOf = [](const Packed& r) {
+    uint64_t key;
+    std::memcpy(&key, &r, sizeof key);
+    return key;
+  };
+  packed_.resize(points.size());
   std::atomic<std::size_t> bad{points.size()};  // smallest invalid point index
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16384), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
@@ -42,29 +54,33 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
         }
         continue;
       }
-      keyed[i] = {pack(c[0], c[1], c[2]), static_cast<int>(i)};
+      const uint64_t key = pack(c[0], c[1], c[2]);
+      std::memcpy(&packed_[i], &key, sizeof key);
+      packed_[i].z = 0.f;
+      packed_[i].index = static_cast<int32_t>(i);
     }
   });
   if (bad.load() < points.size())
     throw std::invalid_argument("MapIndex: point " + std::to_string(bad.load()) +
                                 " is not finite or lies outside the grid range");
-  tbb::parallel_sort(keyed.begin(), keyed.end());
-  packed_.resize(points.size());
-  // The gather is independent per slot (and touches fresh memory: in parallel); the cell
-  // boundaries follow in one sequential pass over the keys.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const auto& r) {
-    for (std::size_t s = r.begin(); s != r.end(); ++s) {
-      const Eigen::Vector3f& p = points[static_cast<std::size_t>(keyed[s].second)];
-      packed_[s] = {p.x(), p.y(), p.z(), keyed[s].second};
-    }
+  tbb::parallel_sort(packed_.begin(), packed_.end(), [&](const Packed& a, const Packed& b) {
+    const uint64_t ka = keyOf(a), kb = keyOf(b);
+    return ka < kb || (ka == kb && a.index < b.index);
   });
-  for (std::size_t s = 0; s < keyed.size(); ++s)
-    if (s == 0 || keyed[s].first != keyed[s - 1].first) {
-      cell_key_.push_back(keyed[s].first);
+  // The cell boundaries in one sequential pass over the keys, then every record's point (the
+  // gather is independent per slot: in parallel).
+  for (std::size_t s = 0; s < packed_.size(); ++s)
+    if (s == 0 || keyOf(packed_[s]) != keyOf(packed_[s - 1])) {
+      cell_key_.push_back(keyOf(packed_[s]));
       cell_begin_.push_back(static_cast<uint32_t>(s));
     }
   cell_begin_.push_back(static_cast<uint32_t>(points.size()));
-  std::vector<std::pair<uint64_t, int>>().swap(keyed);  // not needed for the tables
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, packed_.size(), 16384), [&](const auto& r) {
+    for (std::size_t s = r.begin(); s != r.end(); ++s) {
+      const Eigen::Vector3f& p = points[static_cast<std::size_t>(packed_[s].index)];
+      packed_[s].x = p.x(), packed_[s].y = p.y(), packed_[s].z = p.z();
+    }
+  });
   for (const uint64_t key : cell_key_)
     for (int a = 0; a < 3; ++a) {
       lo_[a] = std::min(lo_[a], unpack(key, a));

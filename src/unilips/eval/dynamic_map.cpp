@@ -31,7 +31,8 @@ struct DynamicMapScorer::Impl {
   float max_dist_m;
 };
 
-DynamicMapScorer::DynamicMapScorer(std::vector<Eigen::Vector3f> output_map, double min_dis_m) {
+DynamicMapScorer::DynamicMapScorer(const std::vector<Eigen::Vector3f>& output_map,
+                                   double min_dis_m) {
   if (!(min_dis_m >= 0.0))
     throw std::invalid_argument("evaluateDynamicMap: min_dis_m must be >= 0");
   // A grid of 0.3 m cells (or min_dis_m when larger): a query within min_dis_m then reads the

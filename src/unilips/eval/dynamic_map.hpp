@@ -41,7 +41,7 @@ class DynamicMapScorer {
  public:
   // Throws std::invalid_argument when min_dis_m < 0, or when an output-map point is not finite or
   // lies farther than about 314 km from the origin (the limit of core::MapIndex's 0.3 m grid).
-  DynamicMapScorer(std::vector<Eigen::Vector3f> output_map, double min_dis_m = 0.05);
+  DynamicMapScorer(const std::vector<Eigen::Vector3f>& output_map, double min_dis_m = 0.05);
   ~DynamicMapScorer();
   // Counts gt_points (gt_dynamic[i] != 0: dynamic) into `scores` and brings its percentages up to
   // date. Safe from several threads at once (with different `scores`). Throws

@@ -235,8 +235,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   refined_points.reserve(r.refined_points);
   for (std::size_t m = 0; m < map.points.size(); ++m)
     if (r.in_refined[m]) refined_points.push_back(map.points[m]);
-  r.map_scores = scoreMap(seq, scans, poses, std::move(refined_points), scoring, r.has_map_scores,
-                          r.parked_kept_pct);
+  r.map_scores =
+      scoreMap(seq, scans, poses, refined_points, scoring, r.has_map_scores, r.parked_kept_pct);
   return r;
 }
 

@@ -5,20 +5,22 @@
 #include <chrono>
 
 #include "unilips/core/labels.hpp"
+#include "unilips/pipeline/memory.hpp"
 #include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
 eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
                          const std::vector<Eigen::Isometry3d>& poses,
-                         std::vector<Eigen::Vector3f> map_points, const MappingStageConfig& config,
-                         bool& has_labels, double& parked_kept_pct) {
+                         const std::vector<Eigen::Vector3f>& map_points,
+                         const MappingStageConfig& config, bool& has_labels,
+                         double& parked_kept_pct) {
   // Scan by scan, in parallel batches (counts are integers: the order does not matter), so the
   // ground-truth map of the log is never held whole.
   has_labels = false;
   std::size_t first = 0;  // no labels at all (the usual log): no search structure is built
   while (first < scans.size() && !seq.labels(first)) ++first;
   if (first == scans.size()) return {};
-  const eval::DynamicMapScorer scorer(std::move(map_points), config.eval_min_dis_m);
+  const eval::DynamicMapScorer scorer(map_points, config.eval_min_dis_m);
   eval::MapScores all, parked;
   constexpr std::size_t kBatch = 16;
   struct Part {
@@ -82,8 +84,11 @@ MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& s
   r.mapping_s = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
   r.map = mapping::buildStaticMap(scans, moving, r.refined.T_world_scan, config.map_voxel_m);
-  if (config.free_space_cleaning)
+  releaseFreedMemory();  // the tile tables, freed piece by piece
+  if (config.free_space_cleaning) {
     r.cleaned = mapping::removeSeenThrough(r.map, scans, r.refined.T_world_scan, config.free_space);
+    releaseFreedMemory();
+  }
   r.map_s = secondsSince(t0);
   r.map_scores = scoreMap(seq, scans, r.refined.T_world_scan, r.map.points, config,
                           r.has_map_scores, r.parked_kept_pct);

@@ -46,7 +46,8 @@ MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& s
 // parked_kept_pct: SA over the parked (movable, static) vehicles.
 eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
                          const std::vector<Eigen::Isometry3d>& poses,
-                         std::vector<Eigen::Vector3f> map_points, const MappingStageConfig& config,
-                         bool& has_labels, double& parked_kept_pct);
+                         const std::vector<Eigen::Vector3f>& map_points,
+                         const MappingStageConfig& config, bool& has_labels,
+                         double& parked_kept_pct);
 
 }  // namespace unilips::pipeline

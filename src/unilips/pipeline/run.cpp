@@ -1,7 +1,6 @@
 #include "unilips/pipeline/run.hpp"
 
 #include <fmt/format.h>
-#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 
 #include "unilips/io/atomic_file.hpp"
+#include "unilips/pipeline/memory.hpp"
 #include "unilips/pipeline/metrics.hpp"
 #include "unilips/pipeline/run_outputs.hpp"
 #include "unilips/pipeline/run_yaml.hpp"
@@ -174,7 +174,8 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     return true;
   };
   const auto finish = [&](Stage stage, const std::string& log_lines) {
-    ::malloc_trim(0);  // the stage's freed memory back to the system: resident says what is held
+    releaseFreedMemory();  // the stage's freed memory back to the system: resident says what is
+                           // held
     stamp.key = keys[stage];
     stamp.log += log_lines + memoryNote();
     io::writeTextAtomic(tmp / "log.txt", stamp.log);

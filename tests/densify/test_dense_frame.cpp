@@ -7,6 +7,7 @@
 #include <random>
 #include <span>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include "../support/pose.hpp"
@@ -66,6 +67,80 @@ TEST(DenseFrameTiles, GatherEqualsABruteForceRangeCrop) {
       }
     }
   }
+}
+
+// The crop's order: by tile (x, then y, of the tile_m squares), then by block inside the tile
+// (column, row of the 2 m squares, then the 2 m height layer), then by index.
+TEST(DenseFrameTiles, GatherOrdersByTileThenBlockThenIndex) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> xy(-60.f, 60.f), z(-6.f, 6.f);
+  std::vector<Eigen::Vector3f> world(20000);
+  for (auto& p : world) p = Eigen::Vector3f(xy(rng), xy(rng), z(rng));
+  for (std::size_t i = 0; i < 2000; ++i) world.push_back(world[i]);  // ties in every key
+  const double tile = 25.0, block = 2.0;
+  const StaticMapTiles map(world, {}, tile, block);
+  const auto key = [&](uint32_t i) {
+    const Eigen::Vector3d p = world[i].cast<double>();
+    const double ix = std::floor(p.x() / tile), iy = std::floor(p.y() / tile);
+    const auto local = [&](double v, double i0) {
+      return std::clamp(std::floor((v - i0 * tile) / block), 0.0, 12.0);  // 13 blocks a side
+    };
+    return std::make_tuple(ix, iy, local(p.x(), ix), local(p.y(), iy), std::floor(p.z() / block),
+                           i);
+  };
+  std::vector<uint32_t> want(world.size());
+  for (std::size_t i = 0; i < want.size(); ++i) want[i] = static_cast<uint32_t>(i);
+  std::sort(want.begin(), want.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b); });
+  EXPECT_EQ(map.gather(Eigen::Isometry3d::Identity(), 1000.0).indices, want);
+  EXPECT_EQ(map.tileCount(), 36u);  // x and y in [-60, 60): 6 tiles a side
+}
+
+// A keep mask gives the map of the kept points alone (the same crops, blocks and culling),
+// with indices into the points as given.
+TEST(DenseFrameTiles, AKeepMaskGivesTheMapOfTheKeptPoints) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> xy(-300.f, 300.f), z(-5.f, 30.f);
+  std::bernoulli_distribution keep_one(0.7);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<Eigen::Vector3f> world(100000), kept_points;
+  std::vector<uint16_t> labels(world.size()), kept_labels;
+  std::vector<uint8_t> keep(world.size());
+  std::vector<uint32_t> kept_index;
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    world[i] =
+        i % 997 == 0 ? Eigen::Vector3f(nan, 0.f, 0.f) : Eigen::Vector3f(xy(rng), xy(rng), z(rng));
+    labels[i] = static_cast<uint16_t>(i % 300);
+    keep[i] = keep_one(rng) ? 1 : 0;
+    if (!keep[i]) continue;
+    kept_points.push_back(world[i]);
+    kept_labels.push_back(labels[i]);
+    kept_index.push_back(static_cast<uint32_t>(i));
+  }
+  for (double tile_m : {7.0, 25.0}) {
+    const StaticMapTiles masked(world, labels, keep, tile_m);
+    const StaticMapTiles copied(kept_points, kept_labels, tile_m);
+    ASSERT_EQ(masked.size(), copied.size());
+    EXPECT_LT(masked.size(), kept_points.size());  // the kept non-finite points are left out
+    EXPECT_EQ(masked.tileCount(), copied.tileCount());
+    EXPECT_EQ(masked.blockCount(), copied.blockCount());
+    for (const Eigen::Isometry3d& T : {pose(0, 0, 1.8, 0, 0), pose(-210.5, 130.2, 2, 2.2, 0.03)}) {
+      const MapCrop a = masked.gather(T, 250.0), b = copied.gather(T, 250.0);
+      EXPECT_TRUE(a.points_sensor == b.points_sensor);
+      EXPECT_EQ(a.labels, b.labels);
+      ASSERT_EQ(a.indices.size(), b.indices.size());
+      for (std::size_t k = 0; k < a.indices.size(); ++k)
+        ASSERT_EQ(a.indices[k], kept_index[b.indices[k]]);
+      const std::vector<Eigen::Vector3f> occluders(
+          b.points_sensor.begin(), b.points_sensor.begin() + b.points_sensor.size() / 9);
+      const auto va = masked.gatherVisible(T, 250.0, occluders, {});
+      const auto vb = copied.gatherVisible(T, 250.0, occluders, {});
+      EXPECT_TRUE(va.map.points_sensor == vb.map.points_sensor);
+      EXPECT_EQ(va.occluder_visible, vb.occluder_visible);
+    }
+  }
+  const StaticMapTiles all(world, labels, std::vector<uint8_t>{});  // empty: every point
+  EXPECT_EQ(all.size(), StaticMapTiles(world, labels).size());
+  EXPECT_THROW(StaticMapTiles(world, labels, std::vector<uint8_t>(3, 1)), std::invalid_argument);
 }
 
 TEST(DenseFrameTiles, DropsNonFinitePointsAndChecksItsInput) {

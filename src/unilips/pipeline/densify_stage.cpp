@@ -193,18 +193,20 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
   if (!config.enabled) return r;
   r.ran = true;
   const auto t0 = Clock::now();
-  std::vector<Eigen::Vector3f> refined;
-  std::vector<uint16_t> refined_labels;
-  const auto n_refined = static_cast<std::size_t>(
-      std::count_if(in_refined.begin(), in_refined.end(), [](uint8_t f) { return f != 0; }));
-  refined.reserve(n_refined);
-  refined_labels.reserve(n_refined);
-  for (std::size_t m = 0; m < map_points.size(); ++m)
-    if (in_refined[m]) {
-      refined.push_back(map_points[m]);
-      refined_labels.push_back(m < map_labels.size() ? map_labels[m] : 0);
-    }
-  const densify::StaticMapTiles tiles(std::move(refined), std::move(refined_labels));
+  // M_refined: the map points flagged in_refined, tiled without a copy of them (a copy, when the
+  // labels or flags do not cover the map point for point).
+  const densify::StaticMapTiles tiles = [&] {
+    if (map_labels.size() == map_points.size() && in_refined.size() == map_points.size())
+      return densify::StaticMapTiles(map_points, map_labels, in_refined);
+    std::vector<Eigen::Vector3f> refined;
+    std::vector<uint16_t> refined_labels;
+    for (std::size_t m = 0; m < map_points.size() && m < in_refined.size(); ++m)
+      if (in_refined[m]) {
+        refined.push_back(map_points[m]);
+        refined_labels.push_back(m < map_labels.size() ? map_labels[m] : 0);
+      }
+    return densify::StaticMapTiles(std::move(refined), std::move(refined_labels));
+  }();
   const std::vector<ObjectCloud> clouds =
       config.tracked_objects ? objectClouds(scans, poses, moving, tracks, config.object_margin_m)
                              : std::vector<ObjectCloud>{};

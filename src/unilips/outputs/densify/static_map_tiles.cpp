@@ -8,13 +8,13 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <tuple>
+#include <unordered_map>
+#include <utility>
 
 namespace unilips::densify {
 namespace {
 
 constexpr int64_t kTileLimit = int64_t{1} << 30;  // tile indices are clamped to +-2^30
-constexpr int64_t kNotFinite = std::numeric_limits<int64_t>::max();
 
 int64_t tileIndex(double coordinate, double inv_tile) {
   const double f = std::floor(coordinate * inv_tile);
@@ -35,15 +35,6 @@ double tileDistance2(int64_t ix, int64_t iy, double tile, double x, double y) {
   return dx * dx + dy * dy;
 }
 
-// A point's place in the sorted map: its tile, its block in the tile, its original index.
-struct Keyed {
-  int64_t tile = kNotFinite, block = 0;
-  uint32_t index = 0;
-  bool operator<(const Keyed& o) const {
-    return std::tie(tile, block, index) < std::tie(o.tile, o.block, o.index);
-  }
-};
-
 // Block key inside tile (ix, iy): (column, row) of block_m squares, then the height layer.
 int64_t blockKey(const Eigen::Vector3f& p, int64_t ix, int64_t iy, double tile, double block) {
   const auto per_side = static_cast<int64_t>(std::ceil(tile / block - 1e-9));
@@ -61,49 +52,103 @@ int64_t blockKey(const Eigen::Vector3f& p, int64_t ix, int64_t iy, double tile, 
 
 StaticMapTiles::StaticMapTiles(std::vector<Eigen::Vector3f> points, std::vector<uint16_t> labels,
                                double tile_m, double block_m)
+    : StaticMapTiles(points, labels, std::vector<uint8_t>{}, tile_m, block_m) {}
+
+StaticMapTiles::StaticMapTiles(const std::vector<Eigen::Vector3f>& points,
+                               const std::vector<uint16_t>& labels,
+                               const std::vector<uint8_t>& keep, double tile_m, double block_m)
     : tile_m_(tile_m) {
   if (!(tile_m > 0.0) || !(block_m > 0.0))
     throw std::invalid_argument("StaticMapTiles: tile_m and block_m must be > 0");
   if (!labels.empty() && labels.size() != points.size())
     throw std::invalid_argument("StaticMapTiles: one label per point expected");
+  if (!keep.empty() && keep.size() != points.size())
+    throw std::invalid_argument("StaticMapTiles: one keep flag per point expected");
   if (points.size() >= std::numeric_limits<uint32_t>::max())
     throw std::invalid_argument("StaticMapTiles: too many points");
   const double inv_tile = 1.0 / tile_m;
 
-  // Every finite point keyed and sorted: tiles, and blocks inside them, become contiguous runs.
-  std::vector<Keyed> keyed(points.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16384), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const Eigen::Vector3f& p = points[i];
-      keyed[i].index = static_cast<uint32_t>(i);
-      if (!p.allFinite()) continue;
-      const int64_t ix = tileIndex(p.x(), inv_tile), iy = tileIndex(p.y(), inv_tile);
-      keyed[i].tile = tileKey(ix, iy);
-      keyed[i].block = blockKey(p, ix, iy, tile_m, block_m);
+  // The points sorted by (tile, block, index), as a sort of 24-byte keys of every point would
+  // order them, in 4 bytes a point: a bucket per tile (indices in order), then each tile's
+  // indices sorted by block. Non-finite points and points not kept are left out.
+  const auto taken = [&](std::size_t i) {
+    return (keep.empty() || keep[i] != 0) && points[i].allFinite();
+  };
+  const auto keyOf = [&](const Eigen::Vector3f& p) {
+    return tileKey(tileIndex(p.x(), inv_tile), tileIndex(p.y(), inv_tile));
+  };
+  // Points along a drive come in runs of one tile: the last tile's slot is looked up first.
+  std::unordered_map<int64_t, uint32_t> slot_of;
+  std::vector<uint32_t> count;  // per slot (tiles in order of first appearance)
+  {
+    int64_t last = 0;
+    uint32_t last_slot = std::numeric_limits<uint32_t>::max();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!taken(i)) continue;
+      const int64_t key = keyOf(points[i]);
+      if (key != last || last_slot == std::numeric_limits<uint32_t>::max()) {
+        const auto [it, fresh] = slot_of.try_emplace(key, static_cast<uint32_t>(count.size()));
+        if (fresh) count.push_back(0);
+        last = key, last_slot = it->second;
+      }
+      ++count[last_slot];
     }
-  });
-  tbb::parallel_sort(keyed.begin(), keyed.end());
-  while (!keyed.empty() && keyed.back().tile == kNotFinite) keyed.pop_back();  // dropped
-
-  points_.resize(keyed.size());
-  labels_.resize(keyed.size());
-  original_.resize(keyed.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const auto& r) {
+  }
+  // Tiles in key order; each slot's first sorted point.
+  tile_keys_.reserve(slot_of.size());
+  for (const auto& [key, slot] : slot_of) tile_keys_.push_back(key);
+  std::sort(tile_keys_.begin(), tile_keys_.end());
+  std::vector<std::size_t> tile_begin(tile_keys_.size() + 1, 0), next(count.size());
+  for (std::size_t k = 0; k < tile_keys_.size(); ++k) {
+    const uint32_t slot = slot_of.at(tile_keys_[k]);
+    next[slot] = tile_begin[k];
+    tile_begin[k + 1] = tile_begin[k] + count[slot];
+  }
+  original_.resize(tile_begin.back());
+  {
+    int64_t last = 0;
+    std::size_t* last_next = nullptr;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (!taken(i)) continue;
+      const int64_t key = keyOf(points[i]);
+      if (key != last || !last_next) last = key, last_next = &next[slot_of.at(key)];
+      original_[(*last_next)++] = static_cast<uint32_t>(i);
+    }
+  }
+  // Inside each tile, by block (then index: the bucket holds them in index order); the blocks'
+  // first points, relative to the tile's.
+  std::vector<std::vector<uint32_t>> block_starts(tile_keys_.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tile_keys_.size(), 1), [&](const auto& r) {
+    std::vector<std::pair<int64_t, uint32_t>> keyed;
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
-      const uint32_t i = keyed[k].index;
-      points_[k] = points[i];
-      labels_[k] = labels.empty() ? uint16_t{0} : labels[i];
-      original_[k] = i;
+      const int64_t ix = tile_keys_[k] >> 32;
+      const int64_t iy = tile_keys_[k] - ix * (int64_t{1} << 32) - (int64_t{1} << 31);
+      keyed.clear();
+      for (std::size_t o = tile_begin[k]; o < tile_begin[k + 1]; ++o)
+        keyed.emplace_back(blockKey(points[original_[o]], ix, iy, tile_m, block_m), original_[o]);
+      std::sort(keyed.begin(), keyed.end());
+      for (std::size_t o = 0; o < keyed.size(); ++o) {
+        original_[tile_begin[k] + o] = keyed[o].second;
+        if (o == 0 || keyed[o].first != keyed[o - 1].first)
+          block_starts[k].push_back(static_cast<uint32_t>(o));
+      }
     }
   });
-  for (std::size_t k = 0; k < keyed.size(); ++k) {
-    const bool new_tile = k == 0 || keyed[k].tile != keyed[k - 1].tile;
-    if (new_tile) {
-      tile_keys_.push_back(keyed[k].tile);
-      tile_block_.push_back(static_cast<uint32_t>(blocks_.size()));
-    }
-    if (new_tile || keyed[k].block != keyed[k - 1].block)
-      blocks_.push_back(Block{static_cast<uint32_t>(k), Eigen::Vector3f::Zero(), 0.f});
+  points_.resize(original_.size());
+  labels_.resize(original_.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, original_.size(), 16384),
+                    [&](const auto& r) {
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                        const uint32_t i = original_[k];
+                        points_[k] = points[i];
+                        labels_[k] = labels.empty() ? uint16_t{0} : labels[i];
+                      }
+                    });
+  for (std::size_t k = 0; k < tile_keys_.size(); ++k) {
+    tile_block_.push_back(static_cast<uint32_t>(blocks_.size()));
+    for (uint32_t o : block_starts[k])
+      blocks_.push_back(
+          Block{static_cast<uint32_t>(tile_begin[k] + o), Eigen::Vector3f::Zero(), 0.f});
   }
   tile_block_.push_back(static_cast<uint32_t>(blocks_.size()));
   // Each block's bounding sphere: the centre of its points' box, the farthest point from it.

@@ -41,6 +41,13 @@ class StaticMapTiles {
   explicit StaticMapTiles(std::vector<Eigen::Vector3f> points_world,
                           std::vector<uint16_t> labels = {}, double tile_m = 25.0,
                           double block_m = 2.0);
+  // The map of the points flagged in keep (one flag per point, nonzero = in the map; empty:
+  // every point), without a copy of them: the same tiles, blocks and crops as the map of the
+  // kept points alone, except that MapCrop::indices count in points_world. Throws as above, and
+  // on a keep of another size.
+  StaticMapTiles(const std::vector<Eigen::Vector3f>& points_world,
+                 const std::vector<uint16_t>& labels, const std::vector<uint8_t>& keep,
+                 double tile_m = 25.0, double block_m = 2.0);
 
   // The map points p with |p - t| <= max_range_m (3D Euclidean, t = the sensor position in the
   // world), in the sensor frame, ordered by tile, then block, then original index. The selection

@@ -82,6 +82,7 @@ MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& s
   const Eigen::Isometry3d T0inv = r.refined.T_world_scan.front().inverse();
   for (auto& p : r.refined.T_world_scan) p = T0inv * p;
   r.mapping_s = secondsSince(t0);
+  releaseFreedMemory();  // the keyframes' submaps and the pose graph
   t0 = std::chrono::steady_clock::now();
   r.map = mapping::buildStaticMap(scans, moving, r.refined.T_world_scan, config.map_voxel_m);
   releaseFreedMemory();  // the tile tables, freed piece by piece

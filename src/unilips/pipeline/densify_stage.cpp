@@ -138,20 +138,19 @@ std::vector<Eigen::Vector3f> visibleFrom(const std::vector<Eigen::Vector3f>& poi
 }
 
 // A frame's working memory, taken from a pool for the frame's task and given back after it:
-// the buffers (tens of MB) are reused from frame to frame instead of faulted in afresh, and each
-// set is freed after serving kFramesPerBuffers frames, so that buffers grown for the largest
-// frame of a long drive are not held for all the others (1000 frames: 1279 MB peak when kept
-// for the whole stage). A pool, not thread-local storage: a thread waiting inside a frame's
-// nested parallel loop may run another frame.
+// the buffers (tens of MB) are reused from frame to frame instead of faulted in afresh, for the
+// whole stage. There are as many sets as frames ever ran at once (two on two cores), each as
+// large as the largest frame it served needed. Freeing a set every 8 frames, as before, held
+// more, not less (1000 frames: 741 MB peak against 686 MB kept): the regrown buffers came from
+// the allocator's arenas, fragmented by the freed ones. A pool, not thread-local storage: a
+// thread waiting inside a frame's nested parallel loop may run another frame.
 struct FrameBuffers {
   densify::DenseFrameWorkspace work;
   densify::DenseFrame frame;
-  int frames = 0;  // frames served
 };
 
 class BufferPool {
  public:
-  static constexpr int kFramesPerBuffers = 8;
   std::unique_ptr<FrameBuffers> take() {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (free_.empty()) return std::make_unique<FrameBuffers>();
@@ -160,7 +159,6 @@ class BufferPool {
     return b;
   }
   void giveBack(std::unique_ptr<FrameBuffers> b) {
-    if (++b->frames >= kFramesPerBuffers) return;  // freed here, outside the lock
     const std::lock_guard<std::mutex> lock(mutex_);
     free_.push_back(std::move(b));
   }

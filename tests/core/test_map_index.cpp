@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -171,4 +174,42 @@ TEST(MapIndex, DenseAndSparseLayoutsMatchBruteForce) {
         ASSERT_EQ(got, bruteRadius(pts, q, r)) << half << " " << r;
       }
   }
+}
+
+// The records are sorted in place by (cell, input index): the slot order equals an independent
+// sort of the input indices by cell coordinates (x, then y, then z) and index, duplicates and
+// negative coordinates included; a Use::grid_walk index has the same grid and refuses queries.
+TEST(MapIndex, SlotOrderIsCellThenIndexAndGridWalkIndexSharesIt) {
+  auto pts = randomCloud(5000, 2.f, 7);
+  for (int k = 0; k < 200; ++k) pts.push_back(pts[static_cast<std::size_t>(k * 13)]);  // duplicates
+  const float cell = 0.3f;
+  const MapIndex index(pts, cell);
+  const MapIndex walk(pts, cell, MapIndex::Use::grid_walk);
+  const double inv = 1.f / cell;  // as the index computes cell coordinates
+  const auto coord = [&](float v) { return static_cast<long>(std::floor(v * inv)); };
+  std::vector<std::array<long, 4>> ref;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    ref.push_back({coord(pts[i].x()), coord(pts[i].y()), coord(pts[i].z()), static_cast<long>(i)});
+  std::sort(ref.begin(), ref.end());
+  ASSERT_EQ(index.size(), ref.size());
+  std::size_t cells = 0;
+  for (std::size_t s = 0; s < ref.size(); ++s) {
+    ASSERT_EQ(index.sortedToOriginal(s), ref[s][3]) << "slot " << s;
+    EXPECT_EQ(index.sortedPoint(s), pts[static_cast<std::size_t>(ref[s][3])]);
+    if (s == 0 || !std::equal(ref[s].begin(), ref[s].begin() + 3, ref[s - 1].begin())) ++cells;
+  }
+  EXPECT_EQ(index.numCells(), cells);
+  ASSERT_EQ(walk.numCells(), index.numCells());
+  EXPECT_EQ(walk.cellKeys(), index.cellKeys());
+  for (std::size_t c = 0; c < index.numCells(); ++c)
+    EXPECT_EQ(walk.cellSlots(c), index.cellSlots(c));
+  for (std::size_t s = 0; s < index.size(); ++s)
+    ASSERT_EQ(walk.sortedToOriginal(s), index.sortedToOriginal(s));
+  std::vector<int> out;
+  std::vector<std::pair<uint32_t, uint32_t>> around;
+  EXPECT_THROW(walk.nearest(pts[0], 1.f), std::logic_error);
+  EXPECT_THROW(walk.radius(pts[0], 1.f, out), std::logic_error);
+  EXPECT_THROW(walk.nearestTwo(pts[0], 1.f, std::vector<uint8_t>(pts.size(), 1)), std::logic_error);
+  EXPECT_THROW(walk.neighbourCells(0, around), std::logic_error);
+  EXPECT_EQ(index.nearest(pts[0], 0.f), 0);  // its duplicate at index 0 wins the tie
 }

@@ -26,7 +26,7 @@ using grid::localCell;
 using grid::pack;
 using grid::unpack;
 
-MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
+MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m, Use use)
     : cell_m_(cell_m), inv_cell_(1.f / cell_m) {
   if (!(cell_m > 0.f) || !std::isfinite(cell_m))
     throw std::invalid_argument("MapIndex: cell_m must be > 0");
@@ -86,6 +86,7 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m)
       lo_[a] = std::min(lo_[a], unpack(key, a));
       hi_[a] = std::max(hi_[a], unpack(key, a));
     }
+  if (use == Use::grid_walk) return;  // no look-up table: table_ stays empty
   // Blocks of 4 x 4 x 4 cells when they hold 8 cells or more on average (a block's 64 ranges
   // then cost at most 64 bytes per cell); a plain per-cell table otherwise.
   std::vector<uint64_t> block_keys;
@@ -156,7 +157,13 @@ void MapIndex::scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& 
   }
 }
 
+void MapIndex::requireLookups() const {
+  if (table_.empty())
+    throw std::logic_error("MapIndex: built for grid walks only (Use::grid_walk), not for queries");
+}
+
 int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out) const {
+  requireLookups();
   if (packed_.empty() || !(max_dist_m >= 0.f) || !p.allFinite()) return -1;
   float best_d2 = max_dist_m * max_dist_m;  // +inf for an unbounded search
   int best = -1;

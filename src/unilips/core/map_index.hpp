@@ -18,7 +18,14 @@ class MapIndex {
   // Copies the points. cell_m: grid cell edge, m; pick the query radius used most (0.3 m =
   // the IWU correspondence radius of §3.3). Throws std::invalid_argument when cell_m <= 0, a
   // point is not finite, or a point lies farther than 2^20 - 2 cells from the origin.
-  explicit MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m = 0.3f);
+  //
+  // use: Use::queries builds everything; Use::grid_walk only what the grid access below needs
+  // (a caller that walks the cells in order, as Algorithm 1 does): no cell look-up table, whose
+  // blocks of 64 cell ranges cost up to 512 bytes a block (hundreds of MB on a long drive), and
+  // nearest, radius, nearestTwo and neighbourCells then throw std::logic_error.
+  enum class Use { queries, grid_walk };
+  explicit MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m = 0.3f,
+                    Use use = Use::queries);
 
   std::size_t size() const { return packed_.size(); }
   float cellSize() const { return cell_m_; }
@@ -71,6 +78,7 @@ class MapIndex {
     const Range* block = nullptr;  // its 64 ranges; null when the block is empty
   };
   Range findCell(int64_t x, int64_t y, int64_t z, BlockMemo* memo = nullptr) const;
+  void requireLookups() const;  // throws std::logic_error for a Use::grid_walk index
   void scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const;
 
   float cell_m_, inv_cell_;

@@ -13,6 +13,7 @@ using grid::kBits;
 using grid::unpack;
 
 void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const {
+  requireLookups();
   out.clear();
   if (packed_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return;
   const float eps = 1e-4f * cell_m_, r2 = r_m * r_m;
@@ -34,6 +35,7 @@ void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out
 
 MapIndex::NearestTwo MapIndex::nearestTwo(const Eigen::Vector3f& p, float r_m,
                                           const std::vector<uint8_t>& flags) const {
+  requireLookups();
   NearestTwo out;
   if (packed_.empty() || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite()) return out;
   if (flags.size() != packed_.size())
@@ -104,6 +106,7 @@ int64_t MapIndex::keyOffset(int dx, int dy, int dz) {
 
 void MapIndex::neighbourCells(std::size_t cell,
                               std::vector<std::pair<uint32_t, uint32_t>>& out) const {
+  requireLookups();
   out.clear();
   const uint64_t key = cell_key_[cell];
   const int64_t x = unpack(key, 0), y = unpack(key, 1), z = unpack(key, 2);

@@ -110,7 +110,8 @@ std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points,
   arena.execute([&] {
     // Cells a hair larger than r: every neighbour within r is in the 27 cells around a point
     // even under float rounding of the cell coordinates.
-    const MapIndex index(points, r * (1.f + 1e-4f));
+    // The walk needs no cell look-ups (Columns merge-walks the cell keys): no look-up table.
+    const MapIndex index(points, r * (1.f + 1e-4f), MapIndex::Use::grid_walk);
     std::vector<uint16_t> slot_label(points.size());
     for (std::size_t s = 0; s < points.size(); ++s)
       slot_label[s] = labels[static_cast<std::size_t>(index.sortedToOriginal(s))];

@@ -11,6 +11,7 @@
 #include "unilips/fusion/short_lived.hpp"
 #include "unilips/pipeline/frame_file.hpp"
 #include "unilips/pipeline/frame_stream.hpp"
+#include "unilips/pipeline/memory.hpp"
 #include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
@@ -118,37 +119,46 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   std::optional<fusion::ObservationWindow> short_lived;
   if (judge_short_lived) short_lived.emplace(map.points.size());
   const auto in_radius_m = static_cast<float>(config.iwu.correspondence_m);
-  {  // the per-map-point counts and the IWU state are freed before Algorithm 1 and the outputs
+  {  // the IWU state is freed before Algorithm 1 and the outputs
     // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
-    t0 = Clock::now();
-    fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
-    if (r.has_semantics && config.accumulate)
-      for (std::size_t i = 0; i < n; ++i)
-        accumulator.addScan(*scans.scan(i), image.lifted.get(i), matches.get(i));
-    r.map_labels = accumulator.labels();
-    r.accumulate_s = secondsSince(t0);
+    // f_IWU reads the counts once, as its per-point confidence, when it is built: the counts
+    // (24 bytes per map point) are freed before its pass over the scans.
+    std::optional<fusion::StaticProbability> iwu;
+    {
+      t0 = Clock::now();
+      fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
+      if (r.has_semantics && config.accumulate)
+        for (std::size_t i = 0; i < n; ++i)
+          accumulator.addScan(*scans.scan(i), image.lifted.get(i), matches.get(i));
+      r.map_labels = accumulator.labels();
+      r.accumulate_s = secondsSince(t0);
+      t0 = Clock::now();
+      iwu.emplace(map.points, index, accumulator.counts(), config.iwu);
+      iwu_s += secondsSince(t0);
+    }
+    releaseFreedMemory();  // the label counts
 
-    // f_IWU over all scans -> M_refined (it reads the counts, not the labels: it runs before
-    // Algorithm 1, so the counts are gone when the propagation builds its own index).
+    // f_IWU over all scans -> M_refined (before Algorithm 1, which reads the labels only).
     t0 = Clock::now();
-    fusion::StaticProbability iwu(map.points, index, accumulator.counts(), config.iwu);
     for (std::size_t i = 0; i < n; ++i) {
       if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
       const fusion::ScanMatches scan_matches = matches.get(i);
-      iwu.addScan(*scans.scan(i), poses[i], scan_matches);
+      iwu->addScan(*scans.scan(i), poses[i], scan_matches);
       if (short_lived) short_lived->addScan(static_cast<uint32_t>(i), scan_matches, in_radius_m);
     }
     if (progress) progress("iwu", static_cast<int>(n), static_cast<int>(n));
-    r.static_probability = iwu.probability();
-    r.in_refined = iwu.isStatic();
+    r.static_probability = iwu->probability();
+    r.in_refined = iwu->isStatic();
     iwu_s += secondsSince(t0);
   }
+  releaseFreedMemory();  // the IWU state
 
   // Algorithm 1 over the map.
   t0 = Clock::now();
   if (r.has_semantics && config.accumulate && config.propagate)
     r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
   r.propagate_s = secondsSince(t0);
+  releaseFreedMemory();  // Algorithm 1's own index
 
   // Ours: short-lived movable points leave M_refined (reads the propagated labels).
   t0 = Clock::now();
@@ -231,6 +241,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   };
   inOrder("outputs", frameOutputs, scoreFrame);
   r.outputs_s = secondsSince(t0);
+  releaseFreedMemory();  // the matches and the frames' outputs
   std::vector<Eigen::Vector3f> refined_points;
   refined_points.reserve(r.refined_points);
   for (std::size_t m = 0; m < map.points.size(); ++m)

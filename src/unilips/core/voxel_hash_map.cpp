@@ -182,10 +182,14 @@ void* allocateHuge(std::size_t bytes) {
 }
 
 void freeHuge(void* p, std::size_t bytes) {
-  if (bytes < kHuge)
+  if (bytes < kHuge) {
     ::operator delete(p);
-  else
-    std::free(p);
+    return;
+  }
+  // The pages go back to the system now: glibc may keep a freed block in its arena (once its
+  // mmap threshold has risen past the size), resident until the next trim.
+  madvise(p, (bytes + kHuge - 1) & ~(kHuge - 1), MADV_DONTNEED);
+  std::free(p);
 }
 
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,

@@ -109,7 +109,7 @@ std::vector<int> selectKeyframes(const std::vector<Eigen::Isometry3d>& poses,
   return kf;
 }
 
-MappingResult refine(const core::ScanSource& scans, const std::vector<std::vector<uint8_t>>& moving,
+MappingResult refine(const core::ScanSource& scans, const core::ScanFlags& moving,
                      const std::vector<Eigen::Isometry3d>& T_world_scan_odometry,
                      const MappingConfig& config, const InertialPrior& inertial) {
   const auto t_total = Clock::now();
@@ -125,7 +125,7 @@ MappingResult refine(const core::ScanSource& scans, const std::vector<std::vecto
   for (std::size_t k = 0; k < kfs.size(); ++k) {
     const int i = result.keyframes[k];
     const auto scan = scans.scan(i);
-    if (!moving[i].empty() && moving[i].size() != scan->size())
+    if (moving.count(i) != 0 && moving.count(i) != scan->size())
       throw std::invalid_argument("mapping::refine: moving flags differ in size from their scan");
     kfs[k] = makeKeyframe(i, *scan, moving[i], T_world_scan_odometry[i], config.registration);
   }

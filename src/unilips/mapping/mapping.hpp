@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "unilips/core/imu.hpp"
+#include "unilips/core/scan_flags.hpp"
 #include "unilips/core/scan_source.hpp"
 #include "unilips/mapping/keyframe.hpp"
 #include "unilips/mapping/loop_closure.hpp"
@@ -92,7 +93,7 @@ struct InertialPrior {
 // scans: deskewed points in the sensor frame at the frame time; moving: f_mos flags, same sizes
 // (non-zero = moving, excluded; an empty vector = all static); T_world_scan_odometry: f_pose.
 // Throws std::invalid_argument on mismatched sizes.
-MappingResult refine(const core::ScanSource& scans, const std::vector<std::vector<uint8_t>>& moving,
+MappingResult refine(const core::ScanSource& scans, const core::ScanFlags& moving,
                      const std::vector<Eigen::Isometry3d>& T_world_scan_odometry,
                      const MappingConfig& config = {}, const InertialPrior& inertial = {});
 

@@ -61,8 +61,8 @@ struct Finished {
 
 // A run of finished voxels in first-seen order.
 struct List {
-  const Finished* begin;
-  const Finished* end;
+  Finished* begin;
+  Finished* end;
   std::size_t size() const { return static_cast<std::size_t>(end - begin); }
   const Finished& operator[](std::size_t k) const { return begin[k]; }
 };
@@ -174,8 +174,7 @@ void addPoints(const HugeVector<Placed>& pts, uint32_t scan_id, OpenParts& open)
 
 }  // namespace
 
-StaticMap buildStaticMap(const core::ScanSource& scans,
-                         const std::vector<std::vector<uint8_t>>& moving,
+StaticMap buildStaticMap(const core::ScanSource& scans, const core::ScanFlags& moving,
                          const std::vector<Eigen::Isometry3d>& poses, double voxel_m) {
   if (!(voxel_m > 0)) throw std::invalid_argument("buildStaticMap: voxel_m must be positive");
   if (moving.size() != scans.size() || poses.size() != scans.size())
@@ -189,7 +188,7 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
     std::vector<std::vector<int64_t>> tiles(n);
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
       const auto scan = scans.scan(s);
-      if (!moving[s].empty() && moving[s].size() != scan->size()) return;  // pass 2 throws
+      if (moving.count(s) != 0 && moving.count(s) != scan->size()) return;  // pass 2 throws
       placeScan(*scan, moving[s], poses[s], inv, nullptr, tiles[s]);
     });
     for (std::size_t s = 0; s < n; ++s)
@@ -223,7 +222,7 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
           chunks[shard].back().reserve(kChunk);
         }
         HugeVector<Finished>& chunk = chunks[shard].back();
-        const Finished* begin = chunk.data() + chunk.size();
+        Finished* begin = chunk.data() + chunk.size();
         for (; k < cells.size() && chunk.size() < kChunk; ++k) {
           const Cell& c = cells[k];
           chunk.push_back({c.first_seen, (c.sum / c.count).cast<float>(), c.observations});
@@ -241,7 +240,7 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
     const std::size_t last = std::min(n, first + kBlock);
     tbb::parallel_for(first, last, [&](std::size_t s) {
       const auto scan = scans.scan(s);
-      bad[s - first] = !moving[s].empty() && moving[s].size() != scan->size();
+      bad[s - first] = moving.count(s) != 0 && moving.count(s) != scan->size();
       if (bad[s - first]) return;
       placeScan(*scan, moving[s], poses[s], inv, &placed[s - first], no_tiles[s - first]);
     });
@@ -279,9 +278,9 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
     }
     if (r > 0) offset[r] += offset[r - 1];
   }
-  StaticMap map;
-  map.points.resize(offset[kRanges]);
-  map.observations.resize(offset[kRanges]);
+  // Each voxel's place is found first (kept in its first_seen, read no more once it is taken),
+  // then the voxels are moved there chunk by chunk, each chunk freed once moved: the map and
+  // every finished voxel are not held at once (131 + 197 MB at 8 M voxels).
   tbb::parallel_for(std::size_t{0}, kRanges, [&](std::size_t r) {
     using Head = std::pair<uint64_t, std::size_t>;  // (first_seen, list)
     std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
@@ -291,11 +290,23 @@ StaticMap buildStaticMap(const core::ScanSource& scans,
     for (std::size_t out = offset[r]; !heads.empty(); ++out) {
       const std::size_t l = heads.top().second;
       heads.pop();
-      const Finished& f = lists[l][next[l]++];
-      map.points[out] = f.point;
-      map.observations[out] = f.observations;
+      lists[l].begin[next[l]++].first_seen = out;  // the key was read when it was pushed
       if (next[l] < from[r + 1][l]) heads.emplace(lists[l][next[l]].first_seen, l);
     }
+  });
+  StaticMap map;
+  map.points.resize(offset[kRanges]);  // not written here: its pages come as they are filled
+  map.observations.resize(offset[kRanges]);
+  std::vector<HugeVector<Finished>*> all_chunks;
+  for (auto& shard : chunks)
+    for (auto& chunk : shard) all_chunks.push_back(&chunk);
+  tbb::parallel_for(std::size_t{0}, all_chunks.size(), [&](std::size_t c) {
+    HugeVector<Finished>& chunk = *all_chunks[c];
+    for (const Finished& f : chunk) {
+      map.points[f.first_seen] = f.point;
+      map.observations[f.first_seen] = f.observations;
+    }
+    HugeVector<Finished>().swap(chunk);
   });
   return map;
 }

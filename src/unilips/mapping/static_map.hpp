@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "unilips/core/scan_flags.hpp"
 #include "unilips/core/scan_source.hpp"
 
 namespace unilips::mapping {
@@ -21,7 +22,7 @@ struct StaticMap {
 // poses: T_world_scan per scan. voxel_m: map resolution, finer than the 0.2 m propagation
 // radius. Throws std::invalid_argument on mismatched sizes or voxel_m <= 0.
 StaticMap buildStaticMap(const core::ScanSource& scans,
-                         const std::vector<std::vector<uint8_t>>& moving,
+                         const core::ScanFlags& moving,
                          const std::vector<Eigen::Isometry3d>& poses, double voxel_m = 0.1);
 
 }  // namespace unilips::mapping

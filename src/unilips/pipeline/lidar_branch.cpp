@@ -95,10 +95,9 @@ std::vector<Eigen::Isometry3d> odometryLoop(const io::Sequence& seq,
 // pose that its deskew and segmentation read is final.
 using ScanFetch = std::function<core::PointCloud(std::size_t k)>;
 
-std::vector<std::vector<uint8_t>> mosLoop(std::size_t frames,
-                                          const std::vector<Eigen::Isometry3d>& poses,
-                                          const dynamics::MosConfig& config, const ScanFetch& fetch,
-                                          const Progress& progress, const ScanSink& sink) {
+core::ScanFlags mosLoop(std::size_t frames, const std::vector<Eigen::Isometry3d>& poses,
+                        const dynamics::MosConfig& config, const ScanFetch& fetch,
+                        const Progress& progress, const ScanSink& sink) {
   struct Slot {
     core::PointCloud cloud;
     dynamics::RangeImage image;
@@ -107,7 +106,7 @@ std::vector<std::vector<uint8_t>> mosLoop(std::size_t frames,
   const dynamics::RangeImageConfig ric = dynamics::rangeImageConfig(config);
   std::deque<Slot> window;  // scans first..first + size - 1
   int first = 0;
-  std::vector<std::vector<uint8_t>> flags(n);
+  core::ScanFlags flags(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     // Slide: keep scans i - w .. i + w.
     while (first + static_cast<int>(window.size()) <= std::min(n - 1, i + w)) {
@@ -123,7 +122,8 @@ std::vector<std::vector<uint8_t>> mosLoop(std::size_t frames,
     std::vector<dynamics::MosNeighbour> neighbours;
     for (int k = first; k < first + static_cast<int>(window.size()); ++k)
       if (k != i) neighbours.push_back({&window[k - first].image, poses[k]});
-    flags[i] = dynamics::segmentMoving(window[i - first].cloud, poses[i], neighbours, config);
+    flags.set(static_cast<std::size_t>(i),
+              dynamics::segmentMoving(window[i - first].cloud, poses[i], neighbours, config));
     if (sink) sink(static_cast<std::size_t>(i), window[i - first].cloud.xyz);
     if (progress) progress("mos", i + 1, n);
   }
@@ -204,10 +204,9 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq, const LidarB
   return odometryLoop(seq, config, frames_with_imu, progress, {});
 }
 
-std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
-                                         const std::vector<Eigen::Isometry3d>& poses,
-                                         const dynamics::MosConfig& config,
-                                         const Progress& progress, const ScanSink& sink) {
+core::ScanFlags runMos(const io::Sequence& seq, const std::vector<Eigen::Isometry3d>& poses,
+                       const dynamics::MosConfig& config, const Progress& progress,
+                       const ScanSink& sink) {
   const auto fetch = [&](std::size_t k) { return deskewedScan(seq, k, poses); };
   return mosLoop(seq.numFrames(), poses, config, fetch, progress, sink);
 }

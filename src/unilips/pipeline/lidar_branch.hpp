@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "unilips/core/scan_flags.hpp"
 #include "unilips/dynamics/mos.hpp"
 #include "unilips/io/sequence.hpp"
 #include "unilips/odometry/odometry.hpp"
@@ -28,8 +29,8 @@ struct LidarBranchConfig {
 };
 
 struct LidarBranchResult {
-  std::vector<Eigen::Isometry3d> poses;      // T_lidar0_lidar at the frame times (odometry)
-  std::vector<std::vector<uint8_t>> moving;  // f_mos flag per point of every scan
+  std::vector<Eigen::Isometry3d> poses;  // T_lidar0_lidar at the frame times (odometry)
+  core::ScanFlags moving;                // f_mos flag per point of every scan (packed)
   std::vector<std::vector<Eigen::Vector3f>> deskewed;  // scans at their frame time (if kept)
   int frames_with_imu = 0;                             // frames whose deskew/prior used the IMU
   // Wall time, s. runLidarBranch runs f_mos beside the odometry (its own thread, a few frames
@@ -52,10 +53,9 @@ std::vector<Eigen::Isometry3d> runOdometry(const io::Sequence& seq, const LidarB
 // Receives every scan's deskewed points in frame order (the later stages read them).
 using ScanSink = std::function<void(std::size_t frame, const std::vector<Eigen::Vector3f>& points)>;
 
-std::vector<std::vector<uint8_t>> runMos(const io::Sequence& seq,
-                                         const std::vector<Eigen::Isometry3d>& poses,
-                                         const dynamics::MosConfig& config,
-                                         const Progress& progress = {}, const ScanSink& sink = {});
+core::ScanFlags runMos(const io::Sequence& seq, const std::vector<Eigen::Isometry3d>& poses,
+                       const dynamics::MosConfig& config, const Progress& progress = {},
+                       const ScanSink& sink = {});
 
 // runOdometry, then runMos, with the same results, but side by side: f_mos (on its own thread)
 // takes scan i once the pose of frame i + 1 is final, so each of the two fills the cores the

@@ -64,7 +64,7 @@ eval::MapScores scoreMap(const io::Sequence& seq, const core::ScanSource& scans,
 }
 
 MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& scans,
-                              const std::vector<std::vector<uint8_t>>& moving,
+                              const core::ScanFlags& moving,
                               const std::vector<Eigen::Isometry3d>& poses,
                               const MappingStageConfig& config) {
   MappingStageResult r;

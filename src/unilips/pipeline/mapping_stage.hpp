@@ -36,7 +36,7 @@ struct MappingStageResult {
 
 // scans: deskewed sensor-frame points per frame; moving: f_mos flags; poses: f_pose.
 MappingStageResult runMapping(const io::Sequence& seq, const core::ScanSource& scans,
-                              const std::vector<std::vector<uint8_t>>& moving,
+                              const core::ScanFlags& moving,
                               const std::vector<Eigen::Isometry3d>& poses,
                               const MappingStageConfig& config = {});
 

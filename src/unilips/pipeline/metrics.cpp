@@ -29,9 +29,9 @@ Metrics lidarBranchMetrics(const io::Sequence& seq, const LidarBranchResult& r) 
   }
   eval::MosConfusion mos;
   for (std::size_t i = 0; i < seq.numFrames(); ++i) {
-    if (r.moving[i].empty()) continue;  // a skipped frame
+    if (r.moving.count(i) == 0) continue;  // a skipped frame
     const auto gt = seq.labels(i);
-    if (gt && gt->size() == r.moving[i].size()) mos.addFlags(r.moving[i], *gt);
+    if (gt && gt->size() == r.moving.count(i)) mos.addFlags(r.moving[i], *gt);
   }
   if (mos.defined()) m["mos_init.iou"] = mos.iouPct();
   return m;

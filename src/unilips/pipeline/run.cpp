@@ -124,6 +124,9 @@ template <class T>
 void release(ScanValues<T>& per_scan) {
   per_scan = ScanValues<T>{};
 }
+void release(core::ScanFlags& per_scan) {
+  per_scan = core::ScanFlags{};
+}
 
 }  // namespace
 

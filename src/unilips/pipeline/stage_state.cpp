@@ -37,6 +37,10 @@ class Writer {
     pod<uint64_t>(v.size());
     for (const auto& x : v) vec(x);
   }
+  void flags(const core::ScanFlags& v) {  // as vecs() of the bytes, one scan at a time
+    pod<uint64_t>(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) vec(v[i]);
+  }
   template <class T>
   void values(const ScanValues<T>& v) {  // as vecs(), read back one scan at a time
     pod<uint64_t>(v.size());
@@ -85,6 +89,14 @@ class Reader {
   void vecs(std::vector<std::vector<T>>& v) {
     v.resize(count(sizeof(uint64_t)));
     for (auto& x : v) vec(x);
+  }
+  void flags(core::ScanFlags& v) {  // written by Writer::flags (or vecs of the bytes)
+    v = core::ScanFlags(count(sizeof(uint64_t)));
+    std::vector<uint8_t> x;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      vec(x);
+      v.set(i, x);
+    }
   }
   template <class T>
   void values(ScanValues<T>& v) {  // into v as it is (in memory or on disk), one scan at a time
@@ -183,7 +195,7 @@ void saveLidarState(const fs::path& path, const StageStamp& stamp, const LidarBr
   Writer w(path);
   writeStamp(w, stamp);
   w.poses(r.poses);
-  w.vecs(r.moving);
+  w.flags(r.moving);
   w.pod(r.frames_with_imu);
   w.pod(r.odometry_s);
   w.pod(r.mos_s);
@@ -193,7 +205,7 @@ void saveLidarState(const fs::path& path, const StageStamp& stamp, const LidarBr
 std::optional<StageStamp> loadLidarState(const fs::path& path, uint64_t key, LidarBranchResult& r) {
   return load(path, key, [&](Reader& in) {
     in.poses(r.poses);
-    in.vecs(r.moving);
+    in.flags(r.moving);
     in.pod(r.frames_with_imu);
     in.pod(r.odometry_s);
     in.pod(r.mos_s);

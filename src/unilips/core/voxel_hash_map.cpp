@@ -1,6 +1,7 @@
 #include "unilips/core/voxel_hash_map.hpp"
 
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -182,14 +183,17 @@ void* allocateHuge(std::size_t bytes) {
 }
 
 void freeHuge(void* p, std::size_t bytes) {
-  if (bytes < kHuge) {
+  if (bytes < kHuge)
     ::operator delete(p);
-    return;
-  }
-  // The pages go back to the system now: glibc may keep a freed block in its arena (once its
-  // mmap threshold has risen past the size), resident until the next trim.
-  madvise(p, (bytes + kHuge - 1) & ~(kHuge - 1), MADV_DONTNEED);
-  std::free(p);
+  else
+    std::free(p);
+}
+
+void releasePagesNow(void* p, std::size_t bytes) {
+  const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  const auto first = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
+  const auto last = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
 }
 
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,

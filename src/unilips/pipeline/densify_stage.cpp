@@ -16,6 +16,7 @@
 #include "unilips/outputs/densify/depth_map.hpp"
 #include "unilips/pipeline/frame_stream.hpp"
 #include "unilips/pipeline/image_stage.hpp"
+#include "unilips/pipeline/memory.hpp"
 #include "unilips/pipeline/timing.hpp"
 
 namespace unilips::pipeline {
@@ -180,7 +181,7 @@ struct FrameProducts {
 
 DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& scans,
                               const std::vector<Eigen::Isometry3d>& poses,
-                              const std::vector<Eigen::Vector3f>& map_points,
+                              std::vector<Eigen::Vector3f> map_points,
                               const std::vector<uint16_t>& map_labels,
                               const std::vector<uint8_t>& in_refined,
                               const ScanValues<uint16_t>& labels, const ScanValues<uint8_t>& moving,
@@ -205,6 +206,8 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
       }
     return densify::StaticMapTiles(std::move(refined), std::move(refined_labels));
   }();
+  std::vector<Eigen::Vector3f>().swap(map_points);  // the tiles hold their own sorted copy
+  releaseFreedMemory();
   const std::vector<ObjectCloud> clouds =
       config.tracked_objects ? objectClouds(scans, poses, moving, tracks, config.object_margin_m)
                              : std::vector<ObjectCloud>{};

@@ -57,11 +57,12 @@ struct DensifyStageResult {
 };
 
 // scans: deskewed, sensor frame; poses: refined T'; map_points / map_labels / in_refined: M with
-// its labels and the IWU's keep flag; labels / moving: the fusion stage's per-point outputs;
+// its labels and the IWU's keep flag (the points are taken by value and freed once tiled: a
+// caller done with them moves them in); labels / moving: the fusion stage's per-point outputs;
 // tracks: the boxes stage's (world frame; may be empty). Files go under out (dense/...).
 DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& scans,
                               const std::vector<Eigen::Isometry3d>& poses,
-                              const std::vector<Eigen::Vector3f>& map_points,
+                              std::vector<Eigen::Vector3f> map_points,
                               const std::vector<uint16_t>& map_labels,
                               const std::vector<uint8_t>& in_refined,
                               const ScanValues<uint16_t>& labels, const ScanValues<uint8_t>& moving,

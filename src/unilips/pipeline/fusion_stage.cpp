@@ -78,7 +78,9 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   FusionStageResult r;
   const std::size_t n = scans.size();
   r.has_semantics = image.ran;
-  const fusion::MapIndex index(map.points);
+  // M's index, freed before the refined map is scored (the scorer builds its own).
+  std::optional<fusion::MapIndex> map_index(std::in_place, map.points);
+  const fusion::MapIndex& index = *map_index;
   constexpr std::size_t kInFlight = 4;  // frames at once (frame_stream.hpp)
   // perFrame(i) for every frame, in parallel; afterFrame(i) then, in frame order.
   const auto inOrder = [&](const char* stage, const auto& perFrame, const auto& afterFrame) {
@@ -241,7 +243,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   };
   inOrder("outputs", frameOutputs, scoreFrame);
   r.outputs_s = secondsSince(t0);
-  releaseFreedMemory();  // the matches and the frames' outputs
+  map_index.reset();
+  releaseFreedMemory();  // M's index, the matches and the frames' outputs
   std::vector<Eigen::Vector3f> refined_points;
   refined_points.reserve(r.refined_points);
   for (std::size_t m = 0; m < map.points.size(); ++m)

@@ -249,6 +249,9 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
   }
 
   release(lifted.in_view);  // read by the fusion's scoring only
+  // Written to the map files and checkpoints, read by no later stage.
+  std::vector<uint32_t>().swap(mapped.map.observations);
+  std::vector<float>().swap(fused.static_probability);
 
   BoxesStageResult boxed;
   if (!skipped(kBoxes, loadBoxesState(statePath(tmp, kBoxes), keys[kBoxes], boxed))) {
@@ -266,9 +269,9 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     begin(kDensify, {"dense"});
     needScans();
     release(lifted.lifted);
-    const DensifyStageResult dense =
-        runDensify(*seq, scans, T_world_scan, mapped.map.points, fused.map_labels, fused.in_refined,
-                   fused.labels, fused.moving, boxed.tracks, config.densify, tmp, progress);
+    const DensifyStageResult dense = runDensify(
+        *seq, scans, T_world_scan, std::move(mapped.map.points), fused.map_labels, fused.in_refined,
+        fused.labels, fused.moving, boxed.tracks, config.densify, tmp, progress);
     addDensifyMetrics(dense, stamp.metrics);
     finish(kDensify, densifyLogLines(dense));
     saveStampOnly(statePath(tmp, kDensify), stamp);

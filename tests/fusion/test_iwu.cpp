@@ -79,7 +79,29 @@ TEST(Iwu, HandComputedUpdatesAndSequence) {
   EXPECT_NEAR(iwu.probability()[0], p0, 1e-6);
   EXPECT_NEAR(iwu.probability()[1], p1, 1e-6);
   EXPECT_EQ(iwu.isStatic(), (std::vector<uint8_t>{1, 0, 1}));  // p2 = 0.511
-  EXPECT_THROW(StaticProbability(map, index, {}), std::invalid_argument);
+  EXPECT_THROW(StaticProbability(map, index, std::vector<LabelCounts>{}), std::invalid_argument);
+  EXPECT_THROW(StaticProbability(map, index, std::vector<float>{}), std::invalid_argument);
+}
+
+// Built from the confidences (the counts freed first), f_IWU is the same: same confidences,
+// same probabilities after the same scans.
+TEST(Iwu, BuiltFromConfidencesEqualsBuiltFromCounts) {
+  const std::vector<Eigen::Vector3f> map = {{10, 0, 0}, {10, 5, 0}, {0, 20, 0}};
+  const MapIndex index(map);
+  const std::vector<LabelCounts> counts = {votes(3, 1), votes(0, 0), votes(0, 2)};
+  IwuConfig config;
+  config.c_unlabelled = 0.3;
+  StaticProbability a(map, index, counts, config);
+  StaticProbability b(map, index, iwuConfidences(counts, config), config);
+  EXPECT_EQ(a.confidence(), b.confidence());
+  EXPECT_FLOAT_EQ(b.confidence()[1], 0.3f);  // no votes: c_unlabelled
+  for (const float y : {0.f, 5.f, 20.f}) {
+    const Eigen::Isometry3d T(Eigen::Translation3d(0, y, 0));
+    a.addScan({{10, 0.05f - y, 0}, {0, 20.2f - y, 0}}, T);
+    b.addScan({{10, 0.05f - y, 0}, {0, 20.2f - y, 0}}, T);
+    EXPECT_EQ(a.probability(), b.probability());
+  }
+  EXPECT_NE(b.probability()[0], static_cast<float>(config.initial_p));  // the scans updated it
 }
 
 // Several scan points on one map point: one update per scan (the in-branch and the nearest scan

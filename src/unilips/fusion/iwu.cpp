@@ -43,16 +43,25 @@ double confidenceOf(const LabelCounts& counts, double unlabelled) {
   return std::max(counts.movable, counts.non_movable) / sum;
 }
 
+std::vector<float> iwuConfidences(const std::vector<LabelCounts>& counts, const IwuConfig& config) {
+  std::vector<float> c(counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    c[i] = static_cast<float>(confidenceOf(counts[i], config.c_unlabelled));
+  return c;
+}
+
 StaticProbability::StaticProbability(const std::vector<Eigen::Vector3f>& map_points,
                                      const MapIndex& index, const std::vector<LabelCounts>& counts,
                                      IwuConfig config)
-    : map_(map_points), index_(index), config_(config) {
-  if (index.size() != map_points.size() || counts.size() != map_points.size())
+    : StaticProbability(map_points, index, iwuConfidences(counts, config), config) {}
+
+StaticProbability::StaticProbability(const std::vector<Eigen::Vector3f>& map_points,
+                                     const MapIndex& index, std::vector<float> confidences,
+                                     IwuConfig config)
+    : map_(map_points), index_(index), config_(config), c_(std::move(confidences)) {
+  if (index.size() != map_points.size() || c_.size() != map_points.size())
     throw std::invalid_argument("StaticProbability: map points, index and counts differ in size");
   p_.assign(map_points.size(), static_cast<float>(config.initial_p));
-  c_.resize(map_points.size());
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    c_[i] = static_cast<float>(confidenceOf(counts[i], config.c_unlabelled));
   rep_.assign(map_points.size(), kNoRepresentative);
 }
 

@@ -79,6 +79,10 @@ class StaticProbability {
   // Keeps references to map_points and index. Throws std::invalid_argument on mismatched sizes.
   StaticProbability(const std::vector<Eigen::Vector3f>& map_points, const MapIndex& index,
                     const std::vector<LabelCounts>& counts, IwuConfig config = {});
+  // The same from the confidences (iwuConfidences(counts, config)), so that a caller can free
+  // the counts (24 bytes per map point) before the state (12 more) is allocated.
+  StaticProbability(const std::vector<Eigen::Vector3f>& map_points, const MapIndex& index,
+                    std::vector<float> confidences, IwuConfig config = {});
 
   // One f_IWU step with scan s_t: sensor-frame (deskewed) points and T_world_scan.
   void addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
@@ -115,6 +119,8 @@ class StaticProbability {
 
 // C(m) of §3.3 from the movable / non-movable counts; `unlabelled` when both are 0.
 double confidenceOf(const LabelCounts& counts, double unlabelled);
+// confidenceOf(counts[i], config.c_unlabelled) of every map point, as f_IWU keeps it (float).
+std::vector<float> iwuConfidences(const std::vector<LabelCounts>& counts, const IwuConfig& config);
 
 }  // namespace unilips::fusion
 

@@ -123,9 +123,10 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   const auto in_radius_m = static_cast<float>(config.iwu.correspondence_m);
   {  // the IWU state is freed before Algorithm 1 and the outputs
     // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
-    // f_IWU reads the counts once, as its per-point confidence, when it is built: the counts
-    // (24 bytes per map point) are freed before its pass over the scans.
+    // f_IWU reads the counts once, as its per-point confidence: the counts (24 bytes per map
+    // point) are freed before its state is allocated.
     std::optional<fusion::StaticProbability> iwu;
+    std::vector<float> confidences;
     {
       t0 = Clock::now();
       fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
@@ -135,10 +136,13 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
       r.map_labels = accumulator.labels();
       r.accumulate_s = secondsSince(t0);
       t0 = Clock::now();
-      iwu.emplace(map.points, index, accumulator.counts(), config.iwu);
+      confidences = fusion::iwuConfidences(accumulator.counts(), config.iwu);
       iwu_s += secondsSince(t0);
     }
     releaseFreedMemory();  // the label counts
+    t0 = Clock::now();
+    iwu.emplace(map.points, index, std::move(confidences), config.iwu);
+    iwu_s += secondsSince(t0);
 
     // f_IWU over all scans -> M_refined (before Algorithm 1, which reads the labels only).
     t0 = Clock::now();

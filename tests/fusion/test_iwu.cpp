@@ -16,6 +16,13 @@ LabelCounts votes(int movable, int non_movable) {
   return c;
 }
 
+// Three map points with 3:1 votes, none, and 0:2 votes (confidences 0.75, c_unlabelled, 1).
+struct ThreeMapPoints {
+  std::vector<Eigen::Vector3f> map = {{10, 0, 0}, {10, 5, 0}, {0, 20, 0}};
+  MapIndex index{map};
+  std::vector<LabelCounts> counts = {votes(3, 1), votes(0, 0), votes(0, 2)};
+};
+
 Eigen::Isometry3d at(double x, double y, double z) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Eigen::Vector3d(x, y, z);
@@ -48,9 +55,8 @@ TEST(Iwu, ConfidenceFromCounts) {
 
 // Both branches by hand, r* below and beyond r_max, and a sequence of three scans.
 TEST(Iwu, HandComputedUpdatesAndSequence) {
-  const std::vector<Eigen::Vector3f> map = {{10, 0, 0}, {10, 5, 0}, {0, 20, 0}};
-  const MapIndex index(map);
-  const std::vector<LabelCounts> counts = {votes(3, 1), votes(0, 0), votes(0, 2)};
+  const ThreeMapPoints m;
+  const auto& [map, index, counts] = m;
   IwuConfig config;
   config.initial_p = 0.4;
   config.r_max_m = 15;  // r* = 1 at 10 m, 15 / 20 = 0.75 at 20 m
@@ -86,9 +92,8 @@ TEST(Iwu, HandComputedUpdatesAndSequence) {
 // Built from the confidences (the counts freed first), f_IWU is the same: same confidences,
 // same probabilities after the same scans.
 TEST(Iwu, BuiltFromConfidencesEqualsBuiltFromCounts) {
-  const std::vector<Eigen::Vector3f> map = {{10, 0, 0}, {10, 5, 0}, {0, 20, 0}};
-  const MapIndex index(map);
-  const std::vector<LabelCounts> counts = {votes(3, 1), votes(0, 0), votes(0, 2)};
+  const ThreeMapPoints m;
+  const auto& [map, index, counts] = m;
   IwuConfig config;
   config.c_unlabelled = 0.3;
   StaticProbability a(map, index, counts, config);

@@ -82,7 +82,12 @@ TEST(Propagation, HandComputedCases) {
   EXPECT_EQ(out[mid], 40);
   EXPECT_EQ(out[end], 0);
   EXPECT_EQ(out[far], 0);
+  EXPECT_EQ(propagate(s.pts, MapIndex(s.pts), s.labels), out);
   EXPECT_THROW(propagate(s.pts, {1, 2}), std::invalid_argument);
+  EXPECT_THROW(propagate(s.pts, MapIndex(s.pts), {1, 2}), std::invalid_argument);
+  EXPECT_THROW(propagate(s.pts, MapIndex({s.pts[0]}), s.labels), std::invalid_argument);
+  EXPECT_THROW(propagate(s.pts, MapIndex(s.pts, 0.3f, MapIndex::Use::grid_walk), s.labels),
+               std::logic_error);
   PropagationConfig bad;
   bad.radius_m = 0;
   EXPECT_THROW(propagate(s.pts, s.labels, bad), std::invalid_argument);
@@ -137,4 +142,72 @@ TEST(Propagation, MatchesBruteForceOnRandomCloud) {
   }
   EXPECT_LT(near_ties, pts.size() / 100);
   EXPECT_GT(changed, pts.size() / 4);  // the case is not trivial
+}
+
+// The radius-query form over a caller's index equals the grid walk bit for bit, for index cells
+// larger and smaller than r, on a cloud with duplicate points and points on cell borders (equal
+// distances and float sums in the same order), and for 1 and 2 threads.
+TEST(Propagation, OverAnIndexEqualsTheGridWalk) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.5f, 1.5f);
+  const std::vector<uint16_t> pool = {0, 0, 0xFFFF, 10, 40, 40, 48, 50, 50, 70};
+  std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<uint16_t> labels;
+  for (int i = 0; i < 6000; ++i) {
+    pts.emplace_back(u(rng), u(rng), 0.3f * u(rng));
+    labels.push_back(pool[pick(rng)]);
+    if (i % 7 == 0) {  // a duplicate with another label
+      pts.push_back(pts.back());
+      labels.push_back(pool[pick(rng)]);
+    }
+    if (i % 11 == 0) {  // a point on the 0.2 m grid's lines
+      pts.emplace_back(0.2f * static_cast<float>(i % 13), 0.2f * static_cast<float>(i % 5), 0.f);
+      labels.push_back(pool[pick(rng)]);
+    }
+  }
+  // Clusters whose two labels' voters are mirror images about an unlabelled centre: the same
+  // weights exactly (coordinates on a 2^-12 m lattice, so every offset is exact in float), so
+  // only the order of the float sums decides between them. Some centres go each way.
+  std::uniform_int_distribution<int> lattice(-400, 400);  // offsets up to ~0.1 m per axis
+  std::vector<std::size_t> centres;
+  for (int c = 0; c < 400; ++c) {
+    const Eigen::Vector3f centre(4.f + static_cast<float>(c % 20), 4.f + static_cast<float>(c / 20),
+                                 0.f);
+    centres.push_back(pts.size());
+    pts.push_back(centre);
+    labels.push_back(0);
+    for (int k = 0; k < 9; ++k) {
+      const Eigen::Vector3f v(std::ldexp(static_cast<float>(lattice(rng)), -12),
+                              std::ldexp(static_cast<float>(lattice(rng)), -12),
+                              std::ldexp(static_cast<float>(lattice(rng)), -12));
+      pts.push_back(centre + v);
+      labels.push_back(40);
+      pts.push_back(centre - v);
+      labels.push_back(50);
+    }
+  }
+  {
+    const auto walked = propagate(pts, labels);
+    std::size_t to_50 = 0;
+    for (const std::size_t c : centres) to_50 += walked[c] == 50;
+    EXPECT_GT(to_50, 0u);
+    EXPECT_LT(to_50, centres.size());
+  }
+  for (const double radius : {0.2, 0.12}) {
+    PropagationConfig config;
+    config.radius_m = radius;
+    const auto walked = propagate(pts, labels, config);
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) changed += walked[i] != labels[i];
+    EXPECT_GT(changed, pts.size() / 5) << "radius " << radius;  // not a trivial case
+    for (const float cell : {0.3f, 0.1f}) {
+      const MapIndex index(pts, cell);
+      for (const int threads : {1, 2}) {
+        config.num_threads = threads;
+        EXPECT_EQ(propagate(pts, index, labels, config), walked)
+            << "radius " << radius << ", cell " << cell << ", threads " << threads;
+      }
+    }
+  }
 }

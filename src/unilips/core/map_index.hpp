@@ -61,6 +61,9 @@ class MapIndex {
   // around consecutive cells can be found by merge-walking this array.
   const std::vector<uint64_t>& cellKeys() const { return cell_key_; }
   static int64_t keyOffset(int dx, int dy, int dz);
+  // The packed key of the cell holding p on a grid of edge cell_m, m, as an index built with
+  // that cell_m keys it (for a point such an index accepts; ordered as cellKeys()).
+  static uint64_t cellKeyOf(const Eigen::Vector3f& p, float cell_m);
   Eigen::Map<const Eigen::Vector3f> sortedPoint(std::size_t s) const {
     return Eigen::Map<const Eigen::Vector3f>(&packed_[s].x);
   }

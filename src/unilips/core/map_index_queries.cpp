@@ -104,6 +104,12 @@ int64_t MapIndex::keyOffset(int dx, int dy, int dz) {
   return (static_cast<int64_t>(dx) << (2 * kBits)) + (static_cast<int64_t>(dy) << kBits) + dz;
 }
 
+uint64_t MapIndex::cellKeyOf(const Eigen::Vector3f& p, float cell_m) {
+  const float inv_cell = 1.f / cell_m;  // as the constructor computes inv_cell_
+  return grid::pack(cellCoord(p.x(), inv_cell), cellCoord(p.y(), inv_cell),
+                    cellCoord(p.z(), inv_cell));
+}
+
 void MapIndex::neighbourCells(std::size_t cell,
                               std::vector<std::pair<uint32_t, uint32_t>>& out) const {
   requireLookups();

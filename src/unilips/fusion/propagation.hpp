@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "unilips/fusion/map_index.hpp"
+
 namespace unilips::fusion {
 
 struct PropagationConfig {
@@ -25,6 +27,15 @@ struct PropagationConfig {
 // points: e.g. the map M; labels: one per point (e.g. LabelAccumulator::labels()).
 // Returns the refined labels. Throws std::invalid_argument on mismatched sizes or radius <= 0.
 std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points,
+                                const std::vector<uint16_t>& labels,
+                                const PropagationConfig& config = {});
+
+// The same labels, bit for bit, with the neighbours found by radius queries on `index`, a
+// MapIndex (Use::queries) built over `points`: no grid of its own (16 bytes per point less at
+// the peak, the caller's index being kept anyway). Fastest when index.cellSize() >= radius_m.
+// Throws std::invalid_argument as above or when index.size() != points.size(), and
+// std::logic_error for a Use::grid_walk index.
+std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points, const MapIndex& index,
                                 const std::vector<uint16_t>& labels,
                                 const PropagationConfig& config = {});
 

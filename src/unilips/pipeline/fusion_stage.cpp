@@ -162,9 +162,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   // Algorithm 1 over the map.
   t0 = Clock::now();
   if (r.has_semantics && config.accumulate && config.propagate)
-    r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
+    r.map_labels = fusion::propagate(map.points, index, r.map_labels, config.propagation);
   r.propagate_s = secondsSince(t0);
-  releaseFreedMemory();  // Algorithm 1's own index
 
   // Ours: short-lived movable points leave M_refined (reads the propagated labels).
   t0 = Clock::now();

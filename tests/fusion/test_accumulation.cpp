@@ -5,6 +5,7 @@
 
 #include "unilips/core/labels.hpp"
 #include "unilips/fusion/accumulation.hpp"
+#include "unilips/fusion/iwu.hpp"
 
 using namespace unilips::fusion;
 namespace label = unilips::core::label;
@@ -63,10 +64,10 @@ TEST(LabelAccumulator, AssociatesThroughPose) {
                                              {4.9f, 0.f, 0.f}};  // -> map 0
   acc.addScan(scan, T, {label::kCar, label::kRoad, label::kRoad, 0, label::kBuilding});
   EXPECT_EQ(acc.associated(), 3u);
-  EXPECT_EQ(acc.counts()[0].movable, 1u);
-  EXPECT_EQ(acc.counts()[0].non_movable, 1u);
-  EXPECT_EQ(acc.counts()[1].non_movable, 1u);
-  EXPECT_EQ(acc.counts()[2].total(), 0u);
+  EXPECT_EQ(acc.countsOf(0).movable, 1u);
+  EXPECT_EQ(acc.countsOf(0).non_movable, 1u);
+  EXPECT_EQ(acc.countsOf(1).non_movable, 1u);
+  EXPECT_EQ(acc.countsOf(2).total(), 0u);
   EXPECT_EQ(acc.labels(), (std::vector<uint16_t>{label::kCar, label::kRoad, 0}));
   EXPECT_THROW(acc.addScan(scan, T, {1, 2}), std::invalid_argument);
   EXPECT_THROW(LabelAccumulator(index, 2), std::invalid_argument);
@@ -98,11 +99,59 @@ TEST(LabelAccumulator, DeterministicAcrossThreads) {
   EXPECT_EQ(a.associated(), b.associated());
   EXPECT_EQ(a.associated(), c.associated());
   for (std::size_t i = 0; i < map.size(); ++i) {
-    EXPECT_EQ(a.counts()[i].label, b.counts()[i].label);
-    EXPECT_EQ(a.counts()[i].count, b.counts()[i].count);
-    EXPECT_EQ(a.counts()[i].label, c.counts()[i].label);
-    EXPECT_EQ(a.counts()[i].count, c.counts()[i].count);
+    EXPECT_EQ(a.countsOf(i).label, b.countsOf(i).label);
+    EXPECT_EQ(a.countsOf(i).count, b.countsOf(i).count);
+    EXPECT_EQ(a.countsOf(i).label, c.countsOf(i).label);
+    EXPECT_EQ(a.countsOf(i).count, c.countsOf(i).count);
   }
   const ScanMatches narrow = matchScan(index, scan, Eigen::Isometry3f::Identity(), 0.1f);
   EXPECT_THROW(c.addScan(scan, labels, narrow), std::invalid_argument);
+}
+
+// Counts are kept only for the map points that get votes, in chunks: they equal counts kept for
+// every map point, with the votes added in the same order, across more than one chunk (2^16
+// voted points), and the points without votes read as all zero.
+TEST(LabelAccumulator, CountsOfVotedPointsOnlyEqualCountsOfEveryPoint) {
+  const std::size_t n = 150000;
+  std::vector<Eigen::Vector3f> map(n);
+  for (std::size_t i = 0; i < n; ++i)
+    map[i] = {static_cast<float>(i % 400), static_cast<float>(i / 400), 0.f};
+  const MapIndex index(map);
+  LabelAccumulator acc(index, n);
+  std::vector<LabelCounts> every(n);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<std::size_t> point(0, n - 1);
+  const std::vector<uint16_t> pool = {0, 10, 30, 40, 44, 48, 50, 70, 72, 252, 0xFFFF};
+  std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+  for (int s = 0; s < 4; ++s) {
+    ScanMatches matches;
+    matches.radius_m = 1.f;
+    std::vector<uint16_t> labels;
+    for (int j = 0; j < 60000; ++j) {
+      // Votes on the even points only (odd ones stay unvoted), some points many times.
+      const std::size_t m = j % 5 == 0 ? 2 * (static_cast<std::size_t>(j) % 50) : point(rng) & ~1u;
+      matches.match.push_back({static_cast<int>(m), 0.f});
+      labels.push_back(pool[pick(rng)]);
+      every[m].add(labels.back());
+    }
+    acc.addScan(std::vector<Eigen::Vector3f>(labels.size()), labels, matches);
+  }
+  ASSERT_EQ(acc.size(), n);
+  std::size_t voted = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const LabelCounts& got = acc.countsOf(i);
+    EXPECT_EQ(got.label, every[i].label) << i;
+    EXPECT_EQ(got.count, every[i].count) << i;
+    EXPECT_EQ(got.movable, every[i].movable) << i;
+    EXPECT_EQ(got.non_movable, every[i].non_movable) << i;
+    voted += every[i].total() > 0;
+  }
+  EXPECT_GT(voted, std::size_t{1} << 16);  // more than one chunk
+  EXPECT_EQ(acc.countsOf(1).total(), 0u);
+  std::vector<uint16_t> best(n);
+  for (std::size_t i = 0; i < n; ++i) best[i] = every[i].best();
+  EXPECT_EQ(acc.labels(), best);
+  IwuConfig config;
+  config.c_unlabelled = 0.3;
+  EXPECT_EQ(iwuConfidences(acc, config), iwuConfidences(every, config));
 }

@@ -45,11 +45,26 @@ uint16_t LabelCounts::best() const {
   return best_label;
 }
 
+const LabelCounts LabelAccumulator::kNoVotes{};
+
 LabelAccumulator::LabelAccumulator(const MapIndex& index, std::size_t num_map_points,
                                    AccumulationConfig config)
-    : index_(index), config_(config), counts_(num_map_points) {
+    : index_(index), config_(config), counts_index_(num_map_points, kUnvoted) {
   if (num_map_points != index.size())
     throw std::invalid_argument("LabelAccumulator: num_map_points != index size");
+  if (num_map_points >= kUnvoted)
+    throw std::invalid_argument("LabelAccumulator: more than 2^32 - 2 map points");
+}
+
+void LabelAccumulator::add(std::size_t m, uint16_t label) {
+  uint32_t& s = counts_index_[m];
+  if (s == kUnvoted) {
+    if (voted_ % kChunk == 0) chunks_.emplace_back().reserve(kChunk);
+    chunks_.back().emplace_back();
+    s = voted_++;
+  }
+  chunks_[s / kChunk][s % kChunk].add(label);
+  ++associated_;
 }
 
 void LabelAccumulator::addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
@@ -73,9 +88,7 @@ void LabelAccumulator::addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
                       });
   });
   for (std::size_t j = 0; j < scan_sensor.size(); ++j) {
-    if (nearest[j] < 0) continue;
-    counts_[static_cast<std::size_t>(nearest[j])].add(labels[j]);
-    ++associated_;
+    if (nearest[j] >= 0) add(static_cast<std::size_t>(nearest[j]), labels[j]);
   }
 }
 
@@ -88,15 +101,13 @@ void LabelAccumulator::addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
   for (std::size_t j = 0; j < scan_sensor.size(); ++j) {
     if (isNoLabel(labels[j])) continue;
     const int m = matches.within(j, radius);
-    if (m < 0) continue;
-    counts_[static_cast<std::size_t>(m)].add(labels[j]);
-    ++associated_;
+    if (m >= 0) add(static_cast<std::size_t>(m), labels[j]);
   }
 }
 
 std::vector<uint16_t> LabelAccumulator::labels() const {
-  std::vector<uint16_t> out(counts_.size());
-  for (std::size_t i = 0; i < counts_.size(); ++i) out[i] = counts_[i].best();
+  std::vector<uint16_t> out(counts_index_.size());
+  for (std::size_t i = 0; i < counts_index_.size(); ++i) out[i] = countsOf(i).best();
   return out;
 }
 

@@ -65,15 +65,31 @@ class LabelAccumulator {
   void addScan(const std::vector<Eigen::Vector3f>& scan_sensor, const std::vector<uint16_t>& labels,
                const ScanMatches& matches);
 
-  const std::vector<LabelCounts>& counts() const { return counts_; }
+  std::size_t size() const { return counts_index_.size(); }  // map points
+  // Map point m's counts (all zero while it has no vote); m < size().
+  const LabelCounts& countsOf(std::size_t m) const {
+    const uint32_t s = counts_index_[m];
+    return s == kUnvoted ? kNoVotes : chunks_[s / kChunk][s % kChunk];
+  }
   // Per map point LabelCounts::best() (0 = never labelled).
   std::vector<uint16_t> labels() const;
   std::size_t associated() const { return associated_; }  // votes counted so far
 
  private:
+  void add(std::size_t m, uint16_t label);
+
+  // Only the map points that get a vote hold counts (about a third on the simulated drives:
+  // the others lie outside every camera view): 4 bytes per map point for where its counts are,
+  // plus 24 per voted one, instead of 24 per map point. Counts are placed in vote order
+  // (deterministic), in chunks, so that growing never copies them.
+  static constexpr uint32_t kUnvoted = 0xFFFFFFFFu;
+  static constexpr std::size_t kChunk = std::size_t{1} << 16;
+  static const LabelCounts kNoVotes;
   const MapIndex& index_;
   AccumulationConfig config_;
-  std::vector<LabelCounts> counts_;
+  std::vector<uint32_t> counts_index_;
+  std::vector<std::vector<LabelCounts>> chunks_;
+  uint32_t voted_ = 0;
   std::size_t associated_ = 0;
 };
 

@@ -50,6 +50,13 @@ std::vector<float> iwuConfidences(const std::vector<LabelCounts>& counts, const 
   return c;
 }
 
+std::vector<float> iwuConfidences(const LabelAccumulator& counts, const IwuConfig& config) {
+  std::vector<float> c(counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    c[i] = static_cast<float>(confidenceOf(counts.countsOf(i), config.c_unlabelled));
+  return c;
+}
+
 StaticProbability::StaticProbability(const std::vector<Eigen::Vector3f>& map_points,
                                      const MapIndex& index, const std::vector<LabelCounts>& counts,
                                      IwuConfig config)

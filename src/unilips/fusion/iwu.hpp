@@ -121,6 +121,8 @@ class StaticProbability {
 double confidenceOf(const LabelCounts& counts, double unlabelled);
 // confidenceOf(counts[i], config.c_unlabelled) of every map point, as f_IWU keeps it (float).
 std::vector<float> iwuConfidences(const std::vector<LabelCounts>& counts, const IwuConfig& config);
+// The same from an accumulator (LabelAccumulator::countsOf of every map point).
+std::vector<float> iwuConfidences(const LabelAccumulator& counts, const IwuConfig& config);
 
 }  // namespace unilips::fusion
 

@@ -123,8 +123,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   const auto in_radius_m = static_cast<float>(config.iwu.correspondence_m);
   {  // the IWU state is freed before Algorithm 1 and the outputs
     // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
-    // f_IWU reads the counts once, as its per-point confidence: the counts (24 bytes per map
-    // point) are freed before its state is allocated.
+    // f_IWU reads the counts once, as its per-point confidence: the counts (4 bytes per map
+    // point and 24 per voted one) are freed before its state is allocated.
     std::optional<fusion::StaticProbability> iwu;
     std::vector<float> confidences;
     {
@@ -136,7 +136,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
       r.map_labels = accumulator.labels();
       r.accumulate_s = secondsSince(t0);
       t0 = Clock::now();
-      confidences = fusion::iwuConfidences(accumulator.counts(), config.iwu);
+      confidences = fusion::iwuConfidences(accumulator, config.iwu);
       iwu_s += secondsSince(t0);
     }
     releaseFreedMemory();  // the label counts

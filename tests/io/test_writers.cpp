@@ -67,12 +67,18 @@ TEST(Writers, PlyRoundTripAndFieldChecks) {
   TempDir tmp;
   std::vector<Eigen::Vector3f> xyz;
   PlyField label{"label", {}, {}}, prob{"static_probability", {}, {}};
-  for (int i = 0; i < 500; ++i) {
+  const int n = 100000;  // more than one block of the writer (2^15 vertices)
+  for (int i = 0; i < n; ++i) {
     xyz.emplace_back(0.5f * i, -0.25f * i, 3.0f);
     label.u32.push_back(static_cast<uint32_t>(i * 9973u));
-    prob.f32.push_back(float(i) / 500.0f);
+    prob.f32.push_back(float(i) / n);
   }
   writePly(tmp / "map/static.ply", xyz, {label, prob});
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 100000\nproperty float x\n"
+      "property float y\nproperty float z\nproperty uint label\n"
+      "property float static_probability\nend_header\n";
+  EXPECT_EQ(fs::file_size(tmp / "map/static.ply"), header.size() + 20u * n);
   const PlyData back = readPly(tmp / "map/static.ply");
   EXPECT_EQ(back.xyz, xyz);
   ASSERT_EQ(back.fields.size(), 2u);
@@ -84,7 +90,7 @@ TEST(Writers, PlyRoundTripAndFieldChecks) {
 
   PlyField short_field{"label", {}, {1, 2, 3}};
   EXPECT_THROW(writePly(tmp / "bad.ply", xyz, {short_field}), std::invalid_argument);
-  PlyField both{"x2", std::vector<float>(500, 1.0f), std::vector<uint32_t>(500, 1)};
+  PlyField both{"x2", std::vector<float>(n, 1.0f), std::vector<uint32_t>(n, 1)};
   EXPECT_THROW(writePly(tmp / "bad.ply", xyz, {both}), std::invalid_argument);
   EXPECT_FALSE(fs::exists(tmp / "bad.ply"));
 }

@@ -1,9 +1,11 @@
 #include "unilips/io/ply.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "unilips/io/atomic_file.hpp"
 #include "unilips/io/error.hpp"
@@ -36,19 +38,27 @@ void writePly(const fs::path& path, const std::vector<Eigen::Vector3f>& xyz,
     header += std::string("property ") + (f.isFloat() ? "float " : "uint ") + f.name + "\n";
   }
   header += "end_header\n";
+  // Written a block of vertices at a time: a map of millions of points is not assembled in
+  // memory a second time (8 M points with one field: 131 MB).
   const std::size_t stride = 4 * (3 + fields.size());
-  std::string bytes = header;
-  bytes.resize(header.size() + n * stride);
-  char* dst = bytes.data() + header.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    std::memcpy(dst, xyz[i].data(), 12);
-    dst += 12;
-    for (const PlyField& f : fields) {
-      std::memcpy(dst, f.isFloat() ? static_cast<const void*>(&f.f32[i]) : &f.u32[i], 4);
-      dst += 4;
+  constexpr std::size_t kBlock = std::size_t{1} << 15;  // vertices per write
+  AtomicFileWriter out(path);
+  out.write(header.data(), header.size());
+  std::vector<char> block(std::min(n, kBlock) * stride);
+  for (std::size_t first = 0; first < n; first += kBlock) {
+    const std::size_t last = std::min(n, first + kBlock);
+    char* dst = block.data();
+    for (std::size_t i = first; i < last; ++i) {
+      std::memcpy(dst, xyz[i].data(), 12);
+      dst += 12;
+      for (const PlyField& f : fields) {
+        std::memcpy(dst, f.isFloat() ? static_cast<const void*>(&f.f32[i]) : &f.u32[i], 4);
+        dst += 4;
+      }
     }
+    out.write(block.data(), (last - first) * stride);
   }
-  writeFileAtomic(path, bytes.data(), bytes.size());
+  out.commit();
 }
 
 PlyData readPly(const fs::path& path) {

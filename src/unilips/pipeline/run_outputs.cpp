@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "unilips/core/labels.hpp"
 #include "unilips/io/boxes_file.hpp"
 #include "unilips/io/label_file.hpp"
@@ -54,6 +56,9 @@ void writeFusionOutputs(const fs::path& dir, const io::Sequence& seq, const mapp
   }
   std::vector<Eigen::Vector3f> xyz;
   io::PlyField label{"label", {}, {}}, probability{"static_probability", {}, {}};
+  const auto refined = static_cast<std::size_t>(
+      std::count_if(f.in_refined.begin(), f.in_refined.end(), [](uint8_t k) { return k != 0; }));
+  xyz.reserve(refined), label.u32.reserve(refined), probability.f32.reserve(refined);
   for (std::size_t m = 0; m < map.points.size(); ++m) {
     if (!f.in_refined[m]) continue;
     xyz.push_back(map.points[m]);

@@ -176,6 +176,41 @@ TEST(MapIndex, DenseAndSparseLayoutsMatchBruteForce) {
   }
 }
 
+// Searches that go past the 27 cells around the query's cell (nothing within one cell; the
+// blocked index then visits 4 x 4 x 4-cell blocks nearest first): queries 0.3-1.2 m above a
+// ground plane and among posts, across block borders and negative coordinates, and
+// equal distances in different blocks (the smaller index wins), all as brute force.
+TEST(MapIndex, NearestBeyondTheNeighbourCellsMatchesBruteForce) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int x = -60; x < 60; ++x)  // a ground plane, 0.1 m spacing, about 90 points a block
+    for (int y = -60; y < 60; ++y) pts.emplace_back(0.1f * x + 0.013f, 0.1f * y - 0.021f, -1.7f);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(-6.f, 6.f), h(-1.7f, 1.5f);
+  for (int i = 0; i < 30; ++i) {  // posts, 0.1 m spacing up to 1.5 m
+    const float x = u(rng), y = u(rng);
+    for (int k = 0; k < 32; ++k) pts.emplace_back(x, y, -1.6f + 0.1f * k);
+  }
+  // Exactly 0.5 m from the first query (binary fractions: no rounding), in different blocks.
+  const Eigen::Vector3f tie_a(2.375f, -2.625f, 0.75f), tie_b(2.375f, -2.625f, -0.25f);
+  pts.push_back(tie_b);
+  pts.push_back(tie_a);
+  const MapIndex index(pts, 0.3f);
+  std::vector<Eigen::Vector3f> queries = {{2.375f, -2.625f, 0.25f}};
+  std::uniform_real_distribution<float> above(-1.4f, -0.5f);
+  for (int i = 0; i < 600; ++i) queries.emplace_back(u(rng), u(rng), above(rng));
+  for (int i = 0; i < 300; ++i) queries.emplace_back(u(rng), u(rng), h(rng) + 0.5f);
+  std::size_t beyond = 0;
+  for (const float max_d : {0.5f, 1.f, 1.3f})
+    for (const auto& q : queries) {
+      float d2 = -1.f;
+      const int got = index.nearest(q, max_d, &d2);
+      ASSERT_EQ(got, bruteNearest(pts, q, max_d)) << "max_d " << max_d << " at " << q.transpose();
+      if (got >= 0) beyond += d2 > 0.09f;
+    }
+  EXPECT_EQ(index.nearest(queries[0], 1.f), static_cast<int>(pts.size()) - 2);  // tie_b
+  EXPECT_GT(beyond, queries.size() / 2);  // most answers lie past the neighbour cells
+}
+
 // The records are sorted in place by (cell, input index): the slot order equals an independent
 // sort of the input indices by cell coordinates (x, then y, then z) and index, duplicates and
 // negative coordinates included; a Use::grid_walk index has the same grid and refuses queries.

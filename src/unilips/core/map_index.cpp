@@ -146,6 +146,14 @@ MapIndex::Range MapIndex::findCell(int64_t x, int64_t y, int64_t z, BlockMemo* m
   }
 }
 
+const MapIndex::Range* MapIndex::findBlock(uint64_t block_key) const {
+  for (uint64_t h = mixBits(block_key) & table_mask_;; h = (h + 1) & table_mask_) {
+    const Slot& slot = table_[h];
+    if (slot.key == block_key) return block_cells_.data() + std::size_t{slot.begin} * kBlockCells;
+    if (slot.key == kEmpty) return nullptr;
+  }
+}
+
 void MapIndex::scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const {
   for (uint32_t s = cell.begin; s < cell.end; ++s) {
     const float d2 = packed_[s].distanceSq(p);
@@ -223,6 +231,12 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
                best, best_d2);
     k_first = 2;
   }
+  // A bounded search beyond the 27 cells: block by block (most blocks around a point far from
+  // the map are empty and skipped whole), unless the next shell is already too far.
+  const float next_gap = (k_first == 2 ? cell_m_ : 0.f) - eps;
+  if (blocked_ && std::isfinite(best_d2) && !(next_gap > 0.f && next_gap * next_gap > best_d2) &&
+      scanBlocks(p, c, k_first == 2, best, best_d2))
+    k_max = -1;  // no shells
   // Chebyshev shells of cells around p's cell; shell k holds only points farther than
   // (k - 1) * cell_m, so the search stops once that exceeds the best distance.
   for (int64_t k = k_first; k <= k_max; ++k) {

@@ -81,8 +81,17 @@ class MapIndex {
     const Range* block = nullptr;  // its 64 ranges; null when the block is empty
   };
   Range findCell(int64_t x, int64_t y, int64_t z, BlockMemo* memo = nullptr) const;
+  // The 64 cell ranges of a block (blocked_ only; key: pack of the block coordinates), null
+  // when the block is empty.
+  const Range* findBlock(uint64_t block_key) const;
   void requireLookups() const;  // throws std::logic_error for a Use::grid_walk index
   void scanCell(Range cell, const Eigen::Vector3f& p, int& best, float& best_d2) const;
+  // The cells of a blocked index within sqrt(best_d2) of p, block by block, nearest block
+  // first, each cell scanned while it may hold a better or tied point; c: p's cell, whose 27
+  // cells around are skipped when skip_around (nearest() scanned them already). False, having
+  // scanned nothing, when the reach spans more than 64 blocks.
+  bool scanBlocks(const Eigen::Vector3f& p, const int64_t (&c)[3], bool skip_around, int& best,
+                  float& best_d2) const;
 
   float cell_m_, inv_cell_;
   // The queries read one 16-byte record per slot: the point and its input index.

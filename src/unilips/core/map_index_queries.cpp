@@ -1,6 +1,7 @@
 // MapIndex queries other than nearest(): radius, the two-set nearest, grid walks.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "unilips/core/map_index.hpp"
@@ -10,6 +11,9 @@ namespace unilips::core {
 
 using grid::cellCoord;
 using grid::kBits;
+using grid::kBlockBits;
+using grid::localCell;
+using grid::pack;
 using grid::unpack;
 
 void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const {
@@ -98,6 +102,71 @@ MapIndex::NearestTwo MapIndex::nearestTwo(const Eigen::Vector3f& p, float r_m,
   if (out.all >= 0) out.all_d2 = all_d2;
   if (out.sub >= 0) out.sub_d2 = sub_d2;
   return out;
+}
+
+bool MapIndex::scanBlocks(const Eigen::Vector3f& p, const int64_t (&c)[3], bool skip_around,
+                          int& best, float& best_d2) const {
+  const float eps = 1e-4f * cell_m_;
+  // Every cell within sqrt(best_d2) of p lies in these cell bounds (a margin for rounding).
+  const float reach = std::sqrt(best_d2) * (1.f + 1e-6f) + eps;
+  int64_t lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(lo_[a], cellCoord(p[a] - reach, inv_cell_));
+    hi[a] = std::min(hi_[a], cellCoord(p[a] + reach, inv_cell_));
+    if (lo[a] > hi[a]) return true;
+  }
+  // Squared gap from p to the cell span [first, last] along axis a, slightly underestimated.
+  const auto gap2 = [&](int a, int64_t first, int64_t last) {
+    const float l = static_cast<float>(first) * cell_m_, h = static_cast<float>(last + 1) * cell_m_;
+    const float d = std::max(0.f, std::max(l - p[a], p[a] - h) - eps);
+    return d * d;
+  };
+  struct Near {
+    float d2;
+    int64_t b[3];
+  };
+  constexpr int kMaxBlocks = 64;  // a reach of up to 3 blocks per axis (1.2 m blocks: 1 m)
+  Near blocks[kMaxBlocks];
+  int count = 0;
+  const int64_t b_lo[3] = {lo[0] >> kBlockBits, lo[1] >> kBlockBits, lo[2] >> kBlockBits};
+  const int64_t b_hi[3] = {hi[0] >> kBlockBits, hi[1] >> kBlockBits, hi[2] >> kBlockBits};
+  if ((b_hi[0] - b_lo[0] + 1) * (b_hi[1] - b_lo[1] + 1) * (b_hi[2] - b_lo[2] + 1) > kMaxBlocks)
+    return false;  // a long reach: the shells find the near points first
+  constexpr int64_t kSide = int64_t{1} << kBlockBits;
+  for (int64_t bx = b_lo[0]; bx <= b_hi[0]; ++bx)
+    for (int64_t by = b_lo[1]; by <= b_hi[1]; ++by)
+      for (int64_t bz = b_lo[2]; bz <= b_hi[2]; ++bz) {
+        const float d2 = gap2(0, bx * kSide, bx * kSide + kSide - 1) +
+                         gap2(1, by * kSide, by * kSide + kSide - 1) +
+                         gap2(2, bz * kSide, bz * kSide + kSide - 1);
+        if (d2 > best_d2) continue;
+        int k = count++;  // insertion sort by gap
+        for (; k > 0 && blocks[k - 1].d2 > d2; --k) blocks[k] = blocks[k - 1];
+        blocks[k] = {d2, {bx, by, bz}};
+      }
+  for (int k = 0; k < count && blocks[k].d2 <= best_d2; ++k) {
+    const int64_t* b = blocks[k].b;
+    const Range* cells = findBlock(pack(b[0], b[1], b[2]));
+    if (!cells) continue;
+    const int64_t x0 = std::max(lo[0], b[0] * kSide),
+                  x1 = std::min(hi[0], b[0] * kSide + kSide - 1);
+    const int64_t y0 = std::max(lo[1], b[1] * kSide),
+                  y1 = std::min(hi[1], b[1] * kSide + kSide - 1);
+    const int64_t z0 = std::max(lo[2], b[2] * kSide),
+                  z1 = std::min(hi[2], b[2] * kSide + kSide - 1);
+    for (int64_t x = x0; x <= x1; ++x)
+      for (int64_t y = y0; y <= y1; ++y)
+        for (int64_t z = z0; z <= z1; ++z) {
+          const Range cell = cells[localCell(x, y, z)];
+          if (cell.begin == cell.end ||
+              (skip_around && std::abs(x - c[0]) <= 1 && std::abs(y - c[1]) <= 1 &&
+               std::abs(z - c[2]) <= 1) ||
+              gap2(0, x, x) + gap2(1, y, y) + gap2(2, z, z) > best_d2)
+            continue;
+          scanCell(cell, p, best, best_d2);
+        }
+  }
+  return true;
 }
 
 int64_t MapIndex::keyOffset(int dx, int dy, int dz) {

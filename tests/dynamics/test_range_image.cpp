@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "unilips/dynamics/cluster.hpp"
 #include "unilips/dynamics/mos.hpp"
@@ -133,6 +135,44 @@ TEST(RangeImage, NearestRangeAroundADirection) {
   EXPECT_EQ(img.at(Eigen::Vector3f(-10, 0, 0)), 0.f);  // nothing behind the sensor
   EXPECT_EQ(img.at(Eigen::Vector3f(1, 0, 5)), 0.f);    // above the field of view
   EXPECT_TRUE(dynamics::buildRangeImage(core::PointCloud{}).empty());
+}
+
+// atMany gives at() of every point, bit for bit: inside the image, above and below its field of
+// view, behind the sensor, on the +-180 deg seam and at the sensor itself, for batches longer
+// and shorter than its staging chunk.
+TEST(RangeImage, AtManyEqualsAt) {
+  std::vector<int> tags;
+  const auto scan = castScan(
+      Eigen::Vector3f::Zero(),
+      {box(10, -20, -5, 11, 20, 5), box(5, -0.1f, -5, 5.2f, 0.1f, 5), box(-30, -8, -4, -29, 8, 6)},
+      &tags);
+  const auto img = dynamics::buildRangeImage(scan);
+  ASSERT_FALSE(img.empty());
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-40.f, 40.f), h(-15.f, 15.f);
+  std::vector<float> x, y, z;
+  for (int i = 0; i < 1000; ++i) {
+    x.push_back(u(rng)), y.push_back(u(rng)), z.push_back(h(rng));
+  }
+  for (const float s : {-1.f, 1.f}) {  // the seam, both sides
+    x.push_back(-20.f), y.push_back(s * 1e-6f), z.push_back(0.5f);
+    x.push_back(-20.f), y.push_back(s * 0.f), z.push_back(0.f);
+  }
+  x.push_back(0.f), y.push_back(0.f), z.push_back(0.f);  // the sensor itself
+  std::size_t known = 0;
+  for (const std::size_t n : {x.size(), std::size_t{7}}) {
+    std::vector<float> out(n, -1.f);
+    img.atMany(x.data(), y.data(), z.data(), n, out.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const float want = img.at(Eigen::Vector3f(x[i], y[i], z[i]));
+      EXPECT_EQ(std::memcmp(&out[i], &want, sizeof want), 0) << i << ": " << out[i] << " " << want;
+      known += want > 0.f;
+    }
+  }
+  EXPECT_GT(known, 100u);  // some points fall on returns, the rest outside them
+  std::vector<float> none(3, -1.f);
+  dynamics::RangeImage{}.atMany(x.data(), y.data(), z.data(), 3, none.data());
+  EXPECT_EQ(none, std::vector<float>(3, 0.f));
 }
 
 TEST(Cluster, VoxelChainsLinkPoints) {

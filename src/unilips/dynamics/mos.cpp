@@ -49,18 +49,28 @@ std::vector<uint8_t> countConflicts(const core::PointCloud& scan,
   for (const auto& nb : neighbours)
     if (nb.image && !nb.image->empty()) images.push_back(nb.image);
   std::vector<uint8_t> conflicts(scan.size(), 0);
+  // Per block of points, image by image: the testable points in the image's frame, looked up
+  // together (RangeImage::atMany, several at a time).
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.size(), 4096), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      if (!testable[i]) continue;
-      int n = 0;
-      for (std::size_t k = 0; k < images.size(); ++k) {
-        const Eigen::Vector3f q = T_k_scan[k] * scan.xyz[i];
-        const float range = q.norm();
-        const float seen = images[k]->at(q);
-        if (seen > range + c.free_space_margin_m + c.free_space_margin_per_m * range) ++n;
+    std::vector<uint32_t> at;
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      if (testable[i]) at.push_back(static_cast<uint32_t>(i));
+    const std::size_t m = at.size();
+    std::vector<float> x(m), y(m), z(m), range(m), seen(m);
+    std::vector<int> n(m, 0);
+    for (std::size_t k = 0; k < images.size(); ++k) {
+      for (std::size_t j = 0; j < m; ++j) {
+        const Eigen::Vector3f q = T_k_scan[k] * scan.xyz[at[j]];
+        x[j] = q.x(), y[j] = q.y(), z[j] = q.z();
+        range[j] = q.norm();
       }
-      conflicts[i] = static_cast<uint8_t>(std::min(n, 255));
+      images[k]->atMany(x.data(), y.data(), z.data(), m, seen.data());
+      for (std::size_t j = 0; j < m; ++j)
+        if (seen[j] > range[j] + c.free_space_margin_m + c.free_space_margin_per_m * range[j])
+          ++n[j];
     }
+    for (std::size_t j = 0; j < m; ++j)
+      conflicts[at[j]] = static_cast<uint8_t>(std::min(n[j], 255));
   });
   return conflicts;
 }

@@ -4,6 +4,7 @@
 // direction was at least this far"), so a query point is in the scan's free space only if all
 // rays around its direction passed beyond it.
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct RangeImage {
   // Min-filtered range at the direction of p (sensor frame); 0 when unknown (outside the
   // vertical field of view or no return around it).
   float at(const Eigen::Vector3f& p) const;
+  // at() of the points (x[i], y[i], z[i]), i < n, into out[i]: the same values, computed
+  // several points at a time (range_image_lanes.cpp). The points must be finite.
+  void atMany(const float* x, const float* y, const float* z, std::size_t n, float* out) const;
 };
 
 RangeImage buildRangeImage(const core::PointCloud& scan, const RangeImageConfig& config = {});

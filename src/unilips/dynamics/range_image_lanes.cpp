@@ -1,0 +1,62 @@
+// RangeImage::atMany: RangeImage::at over arrays. This file is compiled with -fno-math-errno and
+// -fno-trapping-math (CMakeLists.txt), which change no result but let the compiler turn the
+// first loop below into SIMD code (square roots need not set errno; the division of the angle
+// folding may run for lanes whose result is then discarded). The expressions are those of
+// at() and fastAtan2, in the same order, so the values are the same (test: RangeImage.*).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "unilips/dynamics/range_image.hpp"
+
+namespace unilips::dynamics {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// fastAtan2 without branches: the same operations, selected instead of jumped over.
+inline float atan2Lanes(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+  const float a = mn / mx, s = a * a;
+  float r =
+      ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) *
+          s +
+      0.99997726f;
+  r *= a;
+  r = ay > ax ? 0.5f * kPi - r : r;
+  r = x < 0.f ? kPi - r : r;
+  r = y < 0.f ? -r : r;
+  return mx == 0.f ? 0.f : r;
+}
+
+}  // namespace
+
+void RangeImage::atMany(const float* x, const float* y, const float* z, std::size_t n,
+                        float* out) const {
+  if (min_range.empty()) {
+    std::fill(out, out + n, 0.f);
+    return;
+  }
+  constexpr std::size_t kChunk = 256;  // pixel indices staged on the stack
+  int32_t pixel[kChunk];
+  const float rows_f = static_cast<float>(rows);
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t m = std::min(kChunk, n - begin);
+    const float *px = x + begin, *py = y + begin, *pz = z + begin;
+    for (std::size_t i = 0; i < m; ++i) {
+      // at(): row = floor(t) inside [0, rows) <=> 0 <= t < rows, where floor(t) = int(t).
+      const float t =
+          (atan2Lanes(pz[i], std::sqrt(px[i] * px[i] + py[i] * py[i])) - el_min_rad) / res_rad;
+      const bool inside = t >= 0.f && t < rows_f;
+      const int row = static_cast<int>(inside ? t : 0.f);
+      int col = static_cast<int>((atan2Lanes(py[i], px[i]) + kPi) / res_rad);
+      col = col >= cols ? col - cols : (col < 0 ? col + cols : col);
+      pixel[i] = inside ? row * cols + col : -1;
+    }
+    for (std::size_t i = 0; i < m; ++i)
+      out[begin + i] = pixel[i] < 0 ? 0.f : min_range[static_cast<std::size_t>(pixel[i])];
+  }
+}
+
+}  // namespace unilips::dynamics

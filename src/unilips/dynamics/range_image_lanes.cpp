@@ -30,6 +30,25 @@ inline float atan2Lanes(float y, float x) {
   return mx == 0.f ? 0.f : r;
 }
 
+// The pixel of each point, -1 outside the image. An AVX2 copy (8 lanes) is picked at load time
+// where the CPU has it: the same operations on wider registers (no fused multiply-add).
+__attribute__((target_clones("avx2", "default"))) void pixelLanes(const RangeImage& img,
+                                                                  const float* px, const float* py,
+                                                                  const float* pz, std::size_t m,
+                                                                  int32_t* pixel) {
+  const float rows_f = static_cast<float>(img.rows), el_min = img.el_min_rad, res = img.res_rad;
+  const int cols = img.cols;
+  for (std::size_t i = 0; i < m; ++i) {
+    // at(): row = floor(t) inside [0, rows) <=> 0 <= t < rows, where floor(t) = int(t).
+    const float t = (atan2Lanes(pz[i], std::sqrt(px[i] * px[i] + py[i] * py[i])) - el_min) / res;
+    const bool inside = t >= 0.f && t < rows_f;
+    const int row = static_cast<int>(inside ? t : 0.f);
+    int col = static_cast<int>((atan2Lanes(py[i], px[i]) + kPi) / res);
+    col = col >= cols ? col - cols : (col < 0 ? col + cols : col);
+    pixel[i] = inside ? row * cols + col : -1;
+  }
+}
+
 }  // namespace
 
 void RangeImage::atMany(const float* x, const float* y, const float* z, std::size_t n,
@@ -40,20 +59,9 @@ void RangeImage::atMany(const float* x, const float* y, const float* z, std::siz
   }
   constexpr std::size_t kChunk = 256;  // pixel indices staged on the stack
   int32_t pixel[kChunk];
-  const float rows_f = static_cast<float>(rows);
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
     const std::size_t m = std::min(kChunk, n - begin);
-    const float *px = x + begin, *py = y + begin, *pz = z + begin;
-    for (std::size_t i = 0; i < m; ++i) {
-      // at(): row = floor(t) inside [0, rows) <=> 0 <= t < rows, where floor(t) = int(t).
-      const float t =
-          (atan2Lanes(pz[i], std::sqrt(px[i] * px[i] + py[i] * py[i])) - el_min_rad) / res_rad;
-      const bool inside = t >= 0.f && t < rows_f;
-      const int row = static_cast<int>(inside ? t : 0.f);
-      int col = static_cast<int>((atan2Lanes(py[i], px[i]) + kPi) / res_rad);
-      col = col >= cols ? col - cols : (col < 0 ? col + cols : col);
-      pixel[i] = inside ? row * cols + col : -1;
-    }
+    pixelLanes(*this, x + begin, y + begin, z + begin, m, pixel);
     for (std::size_t i = 0; i < m; ++i)
       out[begin + i] = pixel[i] < 0 ? 0.f : min_range[static_cast<std::size_t>(pixel[i])];
   }

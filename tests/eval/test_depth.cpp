@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -202,3 +204,31 @@ TEST(DepthMetrics, DensityAccumulatorsOfFramesMergeIntoTheirPool) {
 }
 
 }  // namespace
+
+// The density counts equal bins of Eigen's double-precision norm found by binary search, for
+// many points in random directions (several batches of the vectorised range loop), points whose
+// range is exactly an edge, beyond the last edge, and not finite.
+TEST(DepthMetrics, DensityCountsEqualABinarySearchOfEigenNorms) {
+  const std::vector<double> edges = {0, 80, 150, 250};
+  std::mt19937 rng(9);
+  std::normal_distribution<float> dir(0.f, 1.f);
+  std::uniform_real_distribution<float> range(0.f, 300.f);
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 5000; ++i)
+    points.push_back(Eigen::Vector3f(dir(rng), dir(rng), dir(rng)).normalized() * range(rng));
+  for (const float e : {80.f, 150.f, 250.f, 0.f}) points.push_back({0.f, e, 0.f});
+  points.push_back({std::nanf(""), 1.f, 1.f});
+  std::vector<std::size_t> want(edges.size() - 1, 0);
+  for (const auto& p : points) {
+    const double v = p.cast<double>().norm();
+    if (!(v >= edges.front() && v < edges.back())) continue;
+    ++want[static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), v) -
+                                    edges.begin()) -
+           1];
+  }
+  DensityAccumulator acc(edges);
+  acc.addPoints(points, {});
+  EXPECT_EQ(acc.denseCounts(), want);
+  EXPECT_EQ(acc.rawCounts(), std::vector<std::size_t>(3, 0));
+  EXPECT_GT(want[2], 500u);  // every bin is well filled
+}

@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "unilips/eval/range_counts.hpp"
+
 namespace unilips::eval {
 namespace {
 
@@ -43,14 +45,6 @@ std::vector<double> ratios(const std::vector<std::size_t>& dense,
   for (std::size_t k = 0; k < raw.size(); ++k)
     if (raw[k] > 0) r[k] = static_cast<double>(dense[k]) / static_cast<double>(raw[k]);
   return r;
-}
-
-void countRanges(const std::vector<Eigen::Vector3f>& points, const std::vector<double>& edges,
-                 std::vector<std::size_t>& counts) {
-  for (const Eigen::Vector3f& p : points) {
-    const int k = binOf(edges, p.cast<double>().norm());
-    if (k >= 0) ++counts[static_cast<std::size_t>(k)];
-  }
 }
 
 void countDepths(const cv::Mat& depth, const std::vector<double>& edges,
@@ -177,8 +171,8 @@ DensityAccumulator::DensityAccumulator(std::vector<double> bin_edges_m)
 
 void DensityAccumulator::addPoints(const std::vector<Eigen::Vector3f>& dense_sensor,
                                    const std::vector<Eigen::Vector3f>& raw_sensor) {
-  countRanges(dense_sensor, edges_, dense_);
-  countRanges(raw_sensor, edges_, raw_);
+  detail::countRanges(dense_sensor, edges_, dense_);
+  detail::countRanges(raw_sensor, edges_, raw_);
 }
 
 void DensityAccumulator::addDepthImages(const cv::Mat& dense_m, const cv::Mat& raw_m) {

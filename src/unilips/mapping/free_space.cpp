@@ -168,7 +168,12 @@ void countConflicts(const std::vector<Eigen::Vector3f>& points, const Tiles& til
         near.push_back(static_cast<uint32_t>(t));
       }
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, near.size(), 4), [&](const auto& r) {
-        for (std::size_t q = r.begin(); q != r.end(); ++q)
+        // A tile's points in the band, in the scan's frame, looked up in its range image
+        // together (RangeImage::atMany, several at a time).
+        std::vector<uint32_t> at;
+        std::vector<float> x, y, z, range, seen;
+        for (std::size_t q = r.begin(); q != r.end(); ++q) {
+          at.clear(), x.clear(), y.clear(), z.clear(), range.clear();
           for (uint32_t e = tiles.begin[near[q]]; e < tiles.begin[near[q] + 1]; ++e) {
             // The points are read through their indices: most reads miss the cache, so the
             // point kAhead entries on is asked for now (a copy of the points in tile order
@@ -178,9 +183,15 @@ void countConflicts(const std::vector<Eigen::Vector3f>& points, const Tiles& til
             const Eigen::Vector3f p = T_scan_world * points[tiles.point[e]];
             const float r2 = p.squaredNorm();
             if (r2 < lo || r2 > hi) continue;
-            const float range = std::sqrt(r2), seen = image.at(p);
-            if (seen > range + c.margin_m + c.margin_per_m * range) ++conflicts[e];
+            at.push_back(e);
+            x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
+            range.push_back(std::sqrt(r2));
           }
+          seen.resize(at.size());
+          image.atMany(x.data(), y.data(), z.data(), at.size(), seen.data());
+          for (std::size_t j = 0; j < at.size(); ++j)
+            if (seen[j] > range[j] + c.margin_m + c.margin_per_m * range[j]) ++conflicts[at[j]];
+        }
       });
     }
   }

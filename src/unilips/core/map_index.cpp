@@ -196,39 +196,36 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
   };
   int64_t k_first = k_min;
   if (k_min == 0) {
-    // p's own cell, then the 26 around it nearest first, each while it may hold a better or
-    // tied point (most searches end here: the next shell is a whole cell away).
+    // p's own cell, then those of the 26 around it that may hold a better or tied point (most
+    // searches end here: the next shell is a whole cell away).
     scanCell(findCell(c[0], c[1], c[2], &memo), p, best, best_d2);
-    float gap2[3][3];  // per axis, offset -1 / 0 / +1: squared gap to that cell row, m^2
-    for (int a = 0; a < 3; ++a)
-      for (int d = -1; d <= 1; ++d) {
-        const int64_t q[3] = {a == 0 ? c[0] + d : c[0], a == 1 ? c[1] + d : c[1],
-                              a == 2 ? c[2] + d : c[2]};
-        gap2[a][d + 1] = boxDist2(q);  // the other two axes add 0: p lies in their row
-      }
-    float face2 = gap2[0][0];  // the nearest face of p's cell: beyond best, no neighbour counts
-    for (int a = 0; a < 3; ++a) face2 = std::min({face2, gap2[a][0], gap2[a][2]});
-    struct Near {
-      float d2;
-      int dx, dy, dz;
-    };
-    Near around[26];
-    int count = 0;
-    for (int dx = -1; dx <= 1 && face2 <= best_d2; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          if ((dx == 0 && dy == 0 && dz == 0) || c[0] + dx < lo_[0] || c[0] + dx > hi_[0] ||
-              c[1] + dy < lo_[1] || c[1] + dy > hi_[1] || c[2] + dz < lo_[2] || c[2] + dz > hi_[2])
-            continue;
-          const Near n{gap2[0][dx + 1] + gap2[1][dy + 1] + gap2[2][dz + 1], dx, dy, dz};
-          if (n.d2 > best_d2) continue;
-          int k = count++;  // insertion sort by gap
-          for (; k > 0 && around[k - 1].d2 > n.d2; --k) around[k] = around[k - 1];
-          around[k] = n;
-        }
-    for (int k = 0; k < count && around[k].d2 <= best_d2; ++k)
-      scanCell(findCell(c[0] + around[k].dx, c[1] + around[k].dy, c[2] + around[k].dz, &memo), p,
-               best, best_d2);
+    // Per axis the squared gap from p to the cell rows below and above its own (slightly
+    // underestimated), and the offsets (-1, 0, +1) whose row may still hold a better or tied
+    // point; most searches have none left here (the nearest point lies well inside the faces).
+    float gap2[3][3];
+    int offsets[3][3], count[3];
+    for (int a = 0; a < 3; ++a) {
+      const float lo = static_cast<float>(c[a]) * cell_m_;
+      const float below = std::max(0.f, p[a] - lo - eps),
+                  above = std::max(0.f, lo + cell_m_ - p[a] - eps);
+      gap2[a][0] = below * below, gap2[a][1] = 0.f, gap2[a][2] = above * above;
+      count[a] = 0;
+      offsets[a][count[a]++] = 0;
+      if (gap2[a][0] <= best_d2 && c[a] - 1 >= lo_[a]) offsets[a][count[a]++] = -1;
+      if (gap2[a][2] <= best_d2 && c[a] + 1 <= hi_[a]) offsets[a][count[a]++] = 1;
+    }
+    // The neighbours those offsets make, each scanned while it may hold a better or tied point
+    // (the answer does not depend on the order: ties go to the smaller index).
+    if (count[0] + count[1] + count[2] > 3)
+      for (int i = 0; i < count[0]; ++i)
+        for (int j = 0; j < count[1]; ++j)
+          for (int k = 0; k < count[2]; ++k) {
+            const int dx = offsets[0][i], dy = offsets[1][j], dz = offsets[2][k];
+            if ((dx | dy | dz) == 0 ||
+                gap2[0][dx + 1] + gap2[1][dy + 1] + gap2[2][dz + 1] > best_d2)
+              continue;
+            scanCell(findCell(c[0] + dx, c[1] + dy, c[2] + dz, &memo), p, best, best_d2);
+          }
     k_first = 2;
   }
   // A bounded search beyond the 27 cells: block by block (most blocks around a point far from

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "unilips/dynamics/atan_lanes.hpp"
+
 namespace unilips::dynamics {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
+using detail::kPi;
 
 // Elevation of a sensor-frame direction, rad.
 float elevationOf(const Eigen::Vector3f& p) {
@@ -23,19 +25,7 @@ int columnOf(float azimuth, float res_rad, int cols) {
 }  // namespace
 
 float fastAtan2(float y, float x) {
-  // Minimax polynomial for atan on [0, 1] (Abramowitz-Stegun style, 11th order, odd terms).
-  const float ax = std::abs(x), ay = std::abs(y);
-  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
-  if (mx == 0.f) return 0.f;
-  const float a = mn / mx, s = a * a;
-  float r =
-      ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) *
-          s +
-      0.99997726f;
-  r *= a;
-  if (ay > ax) r = 0.5f * kPi - r;
-  if (x < 0.f) r = kPi - r;
-  return y < 0.f ? -r : r;
+  return detail::atan2Lanes(y, x);
 }
 
 float RangeImage::at(const Eigen::Vector3f& p) const {

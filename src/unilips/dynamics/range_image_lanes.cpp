@@ -1,34 +1,21 @@
 // RangeImage::atMany: RangeImage::at over arrays. This file is compiled with -fno-math-errno and
 // -fno-trapping-math (CMakeLists.txt), which change no result but let the compiler turn the
-// first loop below into SIMD code (square roots need not set errno; the division of the angle
+// pixel loop below into SIMD code (square roots need not set errno; the division of the angle
 // folding may run for lanes whose result is then discarded). The expressions are those of
-// at() and fastAtan2, in the same order, so the values are the same (test: RangeImage.*).
+// at(), with fastAtan2's own arithmetic (atan_lanes.hpp), so the values are the same (test:
+// RangeImage.*).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
+#include "unilips/dynamics/atan_lanes.hpp"
 #include "unilips/dynamics/range_image.hpp"
 
 namespace unilips::dynamics {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
-
-// fastAtan2 without branches: the same operations, selected instead of jumped over.
-inline float atan2Lanes(float y, float x) {
-  const float ax = std::abs(x), ay = std::abs(y);
-  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
-  const float a = mn / mx, s = a * a;
-  float r =
-      ((((-0.0117212f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) *
-          s +
-      0.99997726f;
-  r *= a;
-  r = ay > ax ? 0.5f * kPi - r : r;
-  r = x < 0.f ? kPi - r : r;
-  r = y < 0.f ? -r : r;
-  return mx == 0.f ? 0.f : r;
-}
+using detail::atan2Lanes;
+using detail::kPi;
 
 // The pixel of each point, -1 outside the image. An AVX2 copy (8 lanes) is picked at load time
 // where the CPU has it: the same operations on wider registers (no fused multiply-add).

@@ -8,3 +8,5 @@ unilips_module(densify
 # No result changes; lets BinGrid::binsOf's loop vectorise (see the file).
 set_source_files_properties(spherical_bins.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-trapping-math")
+# No result changes; lets projectDepth's float pre-test vectorise (see the file).
+set_source_files_properties(depth_map.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

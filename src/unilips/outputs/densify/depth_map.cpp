@@ -2,11 +2,40 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace unilips::densify {
+namespace {
+
+// The float pre-test of projectDepth over points[0, n): 1 where a point may land in the image
+// (in front of the camera, inside it with a pixel to spare), 0 where it surely does not. A loop
+// that vectorises (this file is compiled with -fno-trapping-math, CMakeLists.txt), with an AVX2
+// copy picked at load time; its roundings differ from the double projection's by far less than
+// the margins, so it keeps every point that one keeps.
+__attribute__((target_clones("avx2", "default"))) void mayLand(const Eigen::Vector3f* points,
+                                                               std::size_t n,
+                                                               const Eigen::Matrix<float, 3, 4>& M,
+                                                               float min_depth, float width,
+                                                               float height, uint8_t* out) {
+  const float m00 = M(0, 0), m01 = M(0, 1), m02 = M(0, 2), m03 = M(0, 3);
+  const float m10 = M(1, 0), m11 = M(1, 1), m12 = M(1, 2), m13 = M(1, 3);
+  const float m20 = M(2, 0), m21 = M(2, 1), m22 = M(2, 2), m23 = M(2, 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = points[i].x(), y = points[i].y(), z = points[i].z();
+    const float hx = m00 * x + m01 * y + m02 * z + m03;
+    const float hy = m10 * x + m11 * y + m12 * z + m13;
+    const float hz = m20 * x + m21 * y + m22 * z + m23;
+    // Every comparison evaluated (no short cut): the lanes select instead of branching.
+    const bool outside =
+        (hz > 0.05f) & ((hx < -hz) | (hy < -hz) | (hx > width * hz) | (hy > height * hz));
+    out[i] = (hz > min_depth) & !outside ? 1 : 0;  // NaN: not in front
+  }
+}
+
+}  // namespace
 
 cv::Mat projectDepth(const std::vector<Eigen::Vector3f>& points, const core::Camera& camera,
                      double min_depth_m) {
@@ -22,19 +51,22 @@ cv::Mat projectDepth(const std::vector<Eigen::Vector3f>& points, const core::Cam
   const auto min_depth_f = static_cast<float>(min_depth_m) - 0.01f;
   const auto width_f = static_cast<float>(camera.width) + 1.f,
              height_f = static_cast<float>(camera.height) + 1.f;
-  for (const Eigen::Vector3f& p : points) {
-    const Eigen::Vector3f h_f = M_f * p.homogeneous();
-    if (!(h_f.z() > min_depth_f)) continue;
-    if (h_f.z() > 0.05f && (h_f.x() < -h_f.z() || h_f.y() < -h_f.z() ||
-                            h_f.x() > width_f * h_f.z() || h_f.y() > height_f * h_f.z()))
-      continue;  // u < -1, v < -1, u > width + 1 or v > height + 1
-    const Eigen::Vector3d h = M * p.cast<double>().homogeneous();
-    if (!(h.z() > min_depth_m) || !std::isfinite(h.z())) continue;
-    const double u = h.x() / h.z(), v = h.y() / h.z();
-    if (!(u >= 0 && v >= 0 && u < camera.width && v < camera.height)) continue;
-    float& d = depth.at<float>(static_cast<int>(v), static_cast<int>(u));
-    const auto z = static_cast<float>(h.z());
-    if (d == 0.f || z < d) d = z;
+  // (u < -1, v < -1, u > width + 1 or v > height + 1 is outside), a chunk of points at a time.
+  constexpr std::size_t kChunk = 1024;
+  uint8_t may[kChunk];
+  for (std::size_t first = 0; first < points.size(); first += kChunk) {
+    const std::size_t m = std::min(kChunk, points.size() - first);
+    mayLand(points.data() + first, m, M_f, min_depth_f, width_f, height_f, may);
+    for (std::size_t k = 0; k < m; ++k) {
+      if (!may[k]) continue;
+      const Eigen::Vector3d h = M * points[first + k].cast<double>().homogeneous();
+      if (!(h.z() > min_depth_m) || !std::isfinite(h.z())) continue;
+      const double u = h.x() / h.z(), v = h.y() / h.z();
+      if (!(u >= 0 && v >= 0 && u < camera.width && v < camera.height)) continue;
+      float& d = depth.at<float>(static_cast<int>(v), static_cast<int>(u));
+      const auto z = static_cast<float>(h.z());
+      if (d == 0.f || z < d) d = z;
+    }
   }
   return depth;
 }

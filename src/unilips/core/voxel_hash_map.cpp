@@ -1,8 +1,6 @@
 #include "unilips/core/voxel_hash_map.hpp"
 
 #include <sys/mman.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -214,14 +212,7 @@ std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>&
   std::vector<Eigen::Vector3f> out;
   out.reserve(points.size() / 4);
   const VoxelHashMap grid(voxel_m);
-  // The voxels first, in parallel (three divisions and floors per point: about half the
-  // work), then the first point of each, in input order.
-  std::vector<Voxel> voxels(points.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 8192), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) voxels[i] = grid.voxelOf(points[i]);
-  });
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3f& p = points[i];
+  for (const auto& p : points) {
     if (2 * (out.size() + 1) > set.size()) {
       std::vector<Key> old(2 * set.size(), Key{Voxel::Zero(), false});
       old.swap(set);
@@ -233,7 +224,7 @@ std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>&
         set[h] = k;
       }
     }
-    const Voxel& v = voxels[i];
+    const Voxel v = grid.voxelOf(p);
     std::size_t h = voxelHash(v) & mask;
     while (set[h].used && set[h].v != v) h = (h + 1) & mask;
     if (set[h].used) continue;

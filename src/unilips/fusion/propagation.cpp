@@ -159,7 +159,7 @@ std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points, cons
   const float cell_m = gridCell(r);
   // Cells of at least r: every neighbour within r of a point lies in the 27 cells around its
   // cell. Smaller cells: each point is a radius query of its own.
-  const bool by_cell = index.cellSize() >= r * (1.f + 1e-4f);
+  const bool by_cell = index.cellSize() >= cell_m;
   std::vector<uint16_t> out(points.size());
   struct Voter {
     uint64_t key;  // its cell in the grid of gridCell(r): the walk's summation order

@@ -88,6 +88,10 @@ TEST(Propagation, HandComputedCases) {
   EXPECT_THROW(propagate(s.pts, MapIndex({s.pts[0]}), s.labels), std::invalid_argument);
   EXPECT_THROW(propagate(s.pts, MapIndex(s.pts, 0.3f, MapIndex::Use::grid_walk), s.labels),
                std::logic_error);
+  // 250 km out: inside a 0.3 m index's range, outside the 0.2 m grid's; both forms refuse it.
+  std::vector<Eigen::Vector3f> far_pts = {{250e3f, 0.f, 0.f}, {250e3f, 0.1f, 0.f}};
+  EXPECT_THROW(propagate(far_pts, {40, 0}), std::invalid_argument);
+  EXPECT_THROW(propagate(far_pts, MapIndex(far_pts), {40, 0}), std::invalid_argument);
   PropagationConfig bad;
   bad.radius_m = 0;
   EXPECT_THROW(propagate(s.pts, s.labels, bad), std::invalid_argument);

@@ -195,6 +195,7 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
     return d2;
   };
   int64_t k_first = k_min;
+  bool scanned_around = false;  // p's cell and the 26 around it are done
   if (k_min == 0) {
     // p's own cell, then those of the 26 around it that may hold a better or tied point (most
     // searches end here: the next shell is a whole cell away).
@@ -227,12 +228,13 @@ int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distanc
             scanCell(findCell(c[0] + dx, c[1] + dy, c[2] + dz, &memo), p, best, best_d2);
           }
     k_first = 2;
+    scanned_around = true;
   }
   // A bounded search beyond the 27 cells: block by block (most blocks around a point far from
   // the map are empty and skipped whole), unless the next shell is already too far.
-  const float next_gap = (k_first == 2 ? cell_m_ : 0.f) - eps;
+  const float next_gap = (scanned_around ? cell_m_ : 0.f) - eps;
   if (blocked_ && std::isfinite(best_d2) && !(next_gap > 0.f && next_gap * next_gap > best_d2) &&
-      scanBlocks(p, c, k_first == 2, best, best_d2))
+      scanBlocks(p, c, scanned_around, best, best_d2))
     k_max = -1;  // no shells
   // Chebyshev shells of cells around p's cell; shell k holds only points farther than
   // (k - 1) * cell_m, so the search stops once that exceeds the best distance.

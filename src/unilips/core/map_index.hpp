@@ -62,7 +62,8 @@ class MapIndex {
   const std::vector<uint64_t>& cellKeys() const { return cell_key_; }
   static int64_t keyOffset(int dx, int dy, int dz);
   // The packed key of the cell holding p on a grid of edge cell_m, m, as an index built with
-  // that cell_m keys it (for a point such an index accepts; ordered as cellKeys()).
+  // that cell_m keys it (ordered as cellKeys()). Throws std::invalid_argument for a point such
+  // an index would refuse (not finite, or outside the grid range).
   static uint64_t cellKeyOf(const Eigen::Vector3f& p, float cell_m);
   Eigen::Map<const Eigen::Vector3f> sortedPoint(std::size_t s) const {
     return Eigen::Map<const Eigen::Vector3f>(&packed_[s].x);

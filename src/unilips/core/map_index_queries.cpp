@@ -125,7 +125,7 @@ bool MapIndex::scanBlocks(const Eigen::Vector3f& p, const int64_t (&c)[3], bool 
     float d2;
     int64_t b[3];
   };
-  constexpr int kMaxBlocks = 64;  // a reach of up to 3 blocks per axis (1.2 m blocks: 1 m)
+  constexpr int kMaxBlocks = 64;  // up to 4 blocks per axis (1.2 m blocks: a 1 m reach spans 3)
   Near blocks[kMaxBlocks];
   int count = 0;
   const int64_t b_lo[3] = {lo[0] >> kBlockBits, lo[1] >> kBlockBits, lo[2] >> kBlockBits};
@@ -175,8 +175,11 @@ int64_t MapIndex::keyOffset(int dx, int dy, int dz) {
 
 uint64_t MapIndex::cellKeyOf(const Eigen::Vector3f& p, float cell_m) {
   const float inv_cell = 1.f / cell_m;  // as the constructor computes inv_cell_
-  return grid::pack(cellCoord(p.x(), inv_cell), cellCoord(p.y(), inv_cell),
-                    cellCoord(p.z(), inv_cell));
+  const int64_t x = cellCoord(p.x(), inv_cell), y = cellCoord(p.y(), inv_cell),
+                z = cellCoord(p.z(), inv_cell);
+  if (!p.allFinite() || std::max({x, y, z}) > grid::kLimit || std::min({x, y, z}) < -grid::kLimit)
+    throw std::invalid_argument("MapIndex::cellKeyOf: a point outside the grid range");
+  return pack(x, y, z);
 }
 
 void MapIndex::neighbourCells(std::size_t cell,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "unilips/core/simd_clones.hpp"
 #include "unilips/dynamics/atan_lanes.hpp"
 #include "unilips/dynamics/range_image.hpp"
 
@@ -19,10 +20,8 @@ using detail::kPi;
 
 // The pixel of each point, -1 outside the image. An AVX2 copy (8 lanes) is picked at load time
 // where the CPU has it: the same operations on wider registers (no fused multiply-add).
-__attribute__((target_clones("avx2", "default"))) void pixelLanes(const RangeImage& img,
-                                                                  const float* px, const float* py,
-                                                                  const float* pz, std::size_t m,
-                                                                  int32_t* pixel) {
+UNILIPS_AVX2_CLONES void pixelLanes(const RangeImage& img, const float* px, const float* py,
+                                    const float* pz, std::size_t m, int32_t* pixel) {
   const float rows_f = static_cast<float>(img.rows), el_min = img.el_min_rad, res = img.res_rad;
   const int cols = img.cols;
   for (std::size_t i = 0; i < m; ++i) {

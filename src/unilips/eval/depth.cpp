@@ -20,15 +20,7 @@ void checkEdges(const std::vector<double>& edges) {
   if (!ok) throw std::invalid_argument("depth metrics: need >= 2 strictly increasing bin edges");
 }
 
-// Bin of value v in [e_k, e_k+1), or -1 outside [e_0, e_last) (NaN included): the number of
-// edges <= v, less one (the edges increase strictly), counted without branches -- called for
-// every dense point and depth pixel, with ranges in random order.
-int binOf(const std::vector<double>& edges, double v) {
-  if (!(v >= edges.front() && v < edges.back())) return -1;
-  int at_or_below = 0;
-  for (const double e : edges) at_or_below += e <= v ? 1 : 0;
-  return at_or_below - 1;
-}
+using detail::binOf;
 
 bool valid(float d) {
   return d > 0.f && std::isfinite(d);

@@ -8,11 +8,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "unilips/core/simd_clones.hpp"
+
 namespace unilips::eval::detail {
 namespace {
 
-__attribute__((target_clones("avx2", "default"))) void rangesOf(const Eigen::Vector3f* p,
-                                                                std::size_t n, double* out) {
+UNILIPS_AVX2_CLONES void rangesOf(const Eigen::Vector3f* p, std::size_t n, double* out) {
   for (std::size_t i = 0; i < n; ++i) {
     const double x = p[i].x(), y = p[i].y(), z = p[i].z();
     out[i] = std::sqrt(x * x + y * y + z * z);
@@ -25,16 +26,12 @@ void countRanges(const std::vector<Eigen::Vector3f>& points, const std::vector<d
                  std::vector<std::size_t>& counts) {
   constexpr std::size_t kChunk = 512;
   double range[kChunk];
-  const double lo = edges.front(), hi = edges.back();
   for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
     const std::size_t m = std::min(kChunk, points.size() - begin);
     rangesOf(points.data() + begin, m, range);
     for (std::size_t i = 0; i < m; ++i) {
-      const double v = range[i];
-      if (!(v >= lo && v < hi)) continue;  // outside the bins (NaN included)
-      std::size_t at_or_below = 0;         // edges <= v, as binOf counts them
-      for (const double e : edges) at_or_below += e <= v ? 1 : 0;
-      ++counts[at_or_below - 1];
+      const int k = binOf(edges, range[i]);
+      if (k >= 0) ++counts[static_cast<std::size_t>(k)];
     }
   }
 }

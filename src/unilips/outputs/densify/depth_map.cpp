@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "unilips/core/simd_clones.hpp"
+
 namespace unilips::densify {
 namespace {
 
@@ -15,11 +17,9 @@ namespace {
 // that vectorises (this file is compiled with -fno-trapping-math, CMakeLists.txt), with an AVX2
 // copy picked at load time; its roundings differ from the double projection's by far less than
 // the margins, so it keeps every point that one keeps.
-__attribute__((target_clones("avx2", "default"))) void mayLand(const Eigen::Vector3f* points,
-                                                               std::size_t n,
-                                                               const Eigen::Matrix<float, 3, 4>& M,
-                                                               float min_depth, float width,
-                                                               float height, uint8_t* out) {
+UNILIPS_AVX2_CLONES void mayLand(const Eigen::Vector3f* points, std::size_t n,
+                                 const Eigen::Matrix<float, 3, 4>& M, float min_depth, float width,
+                                 float height, uint8_t* out) {
   const float m00 = M(0, 0), m01 = M(0, 1), m02 = M(0, 2), m03 = M(0, 3);
   const float m10 = M(1, 0), m11 = M(1, 1), m12 = M(1, 2), m13 = M(1, 3);
   const float m20 = M(2, 0), m21 = M(2, 1), m22 = M(2, 2), m23 = M(2, 3);

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "unilips/core/simd_clones.hpp"
+
 namespace unilips::densify::detail {
 namespace {
 
@@ -33,9 +35,8 @@ inline float tame(float v) {
 // An AVX2 copy (8 lanes) is picked at load time where the CPU has it: the same operations on
 // wider registers, so the same bins (AVX2 brings no fused multiply-add, which would round
 // differently).
-__attribute__((target_clones("avx2", "default"))) void binLanes(const BinGrid& g, const float* x,
-                                                                const float* y, const float* z,
-                                                                std::size_t n, uint32_t* out) {
+UNILIPS_AVX2_CLONES void binLanes(const BinGrid& g, const float* x, const float* y, const float* z,
+                                  std::size_t n, uint32_t* out) {
   const int cols = g.cols, rows = g.rows;
   const float cols_per_rad = g.cols_per_rad, rows_per_rad = g.rows_per_rad;
   for (std::size_t i = 0; i < n; ++i) {

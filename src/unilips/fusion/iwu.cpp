@@ -43,18 +43,28 @@ double confidenceOf(const LabelCounts& counts, double unlabelled) {
   return std::max(counts.movable, counts.non_movable) / sum;
 }
 
-std::vector<float> iwuConfidences(const std::vector<LabelCounts>& counts, const IwuConfig& config) {
-  std::vector<float> c(counts.size());
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    c[i] = static_cast<float>(confidenceOf(counts[i], config.c_unlabelled));
+namespace {
+
+// confidenceOf(countsOf(i)) for i < n, as f_IWU keeps it (float).
+template <class CountsOf>
+std::vector<float> confidencesOf(std::size_t n, const CountsOf& countsOf, const IwuConfig& config) {
+  std::vector<float> c(n);
+  for (std::size_t i = 0; i < n; ++i)
+    c[i] = static_cast<float>(confidenceOf(countsOf(i), config.c_unlabelled));
   return c;
 }
 
+}  // namespace
+
+std::vector<float> iwuConfidences(const std::vector<LabelCounts>& counts, const IwuConfig& config) {
+  return confidencesOf(
+      counts.size(), [&](std::size_t i) -> const LabelCounts& { return counts[i]; }, config);
+}
+
 std::vector<float> iwuConfidences(const LabelAccumulator& counts, const IwuConfig& config) {
-  std::vector<float> c(counts.size());
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    c[i] = static_cast<float>(confidenceOf(counts.countsOf(i), config.c_unlabelled));
-  return c;
+  return confidencesOf(
+      counts.size(), [&](std::size_t i) -> const LabelCounts& { return counts.countsOf(i); },
+      config);
 }
 
 StaticProbability::StaticProbability(const std::vector<Eigen::Vector3f>& map_points,

@@ -80,7 +80,7 @@ class StaticProbability {
   StaticProbability(const std::vector<Eigen::Vector3f>& map_points, const MapIndex& index,
                     const std::vector<LabelCounts>& counts, IwuConfig config = {});
   // The same from the confidences (iwuConfidences(counts, config)), so that a caller can free
-  // the counts (24 bytes per map point) before the state (12 more) is allocated.
+  // the counts before the state (12 bytes per map point) is allocated.
   StaticProbability(const std::vector<Eigen::Vector3f>& map_points, const MapIndex& index,
                     std::vector<float> confidences, IwuConfig config = {});
 

@@ -44,6 +44,12 @@ TEST(SphericalBins, BinsOfGivesBinOfForEveryFinitePoint) {
       for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(part[k], bins[k + 1]) << n << " " << k;
       EXPECT_EQ(part[n], 777u);  // nothing written past n
     }
+    // The same bins from the points given by axis.
+    std::vector<float> x, y, z;
+    for (const auto& p : points) x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
+    std::vector<uint32_t> by_axis(points.size(), 0);
+    grid.binsOf(x.data(), y.data(), z.data(), points.size(), by_axis.data());
+    EXPECT_EQ(by_axis, bins);
   }
 }
 

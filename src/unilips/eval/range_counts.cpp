@@ -1,8 +1,8 @@
 // countRanges: the density metric's pass over every dense point (76 M on the 100-frame drive).
 // This file is compiled with -fno-math-errno and -fno-trapping-math (CMakeLists.txt), which
-// change no result but let the range loop vectorise; an AVX2 copy is picked at load time where
-// the CPU has it (no fused multiply-add: the same roundings). The range is computed as
-// Eigen's norm() computes it, sqrt((x^2 + y^2) + z^2) in double (test: DepthMetrics.*).
+// change no result but let the range and count loops vectorise; an AVX2 copy is picked at load
+// time where the CPU has it (no fused multiply-add: the same roundings). The range is computed
+// as Eigen's norm() computes it, sqrt((x^2 + y^2) + z^2) in double (test: DepthMetrics.*).
 #include "unilips/eval/range_counts.hpp"
 
 #include <algorithm>
@@ -20,20 +20,28 @@ UNILIPS_AVX2_CLONES void rangesOf(const Eigen::Vector3f* p, std::size_t n, doubl
   }
 }
 
+// How many of r[0, n) are >= e (NaN is not).
+UNILIPS_AVX2_CLONES std::size_t countAtLeast(const double* r, std::size_t n, double e) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) count += r[i] >= e ? 1 : 0;
+  return count;
+}
+
 }  // namespace
 
 void countRanges(const std::vector<Eigen::Vector3f>& points, const std::vector<double>& edges,
                  std::vector<std::size_t>& counts) {
+  // Bin k holds the ranges >= edges[k] less those >= edges[k + 1], as binOf() bins them: the
+  // edges increase strictly, and NaN is in no bin. Counted per edge, a loop without branches.
   constexpr std::size_t kChunk = 512;
-  double range[kChunk];
+  alignas(32) double range[kChunk];
+  std::vector<std::size_t> at_least(edges.size(), 0);
   for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
     const std::size_t m = std::min(kChunk, points.size() - begin);
     rangesOf(points.data() + begin, m, range);
-    for (std::size_t i = 0; i < m; ++i) {
-      const int k = binOf(edges, range[i]);
-      if (k >= 0) ++counts[static_cast<std::size_t>(k)];
-    }
+    for (std::size_t e = 0; e < edges.size(); ++e) at_least[e] += countAtLeast(range, m, edges[e]);
   }
+  for (std::size_t k = 0; k + 1 < edges.size(); ++k) counts[k] += at_least[k] - at_least[k + 1];
 }
 
 }  // namespace unilips::eval::detail

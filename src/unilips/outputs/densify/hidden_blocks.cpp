@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "unilips/outputs/densify/seen_through.hpp"
+#include "unilips/outputs/densify/sensor_lanes.hpp"
 #include "unilips/outputs/densify/spherical_bins.hpp"
 #include "unilips/outputs/densify/static_map_tiles.hpp"
 
@@ -38,15 +39,15 @@ class RangeGrid {
     const std::size_t first = bin.size();
     bin.resize(first + n);
     grid_.binsOf(q, n, bin.data() + first);
-    for (std::size_t k = 0; k < n; ++k) {
-      const float r = q[k].norm();
-      if (!(std::isfinite(r) && r >= min_range_)) {
-        bin[first + k] = kNoBin;
-        continue;
-      }
-      float& slot = (*r_min_)[bin[first + k]];
-      slot = std::min(slot, r);
-    }
+    for (std::size_t k = 0; k < n; ++k) update(q[k].norm(), bin[first + k]);
+  }
+  // The same for points given by axis with their ranges (detail::toSensor's output).
+  void addAll(const float* x, const float* y, const float* z, const float* range_m, std::size_t n,
+              std::vector<uint32_t>& bin) {
+    const std::size_t first = bin.size();
+    bin.resize(first + n);
+    grid_.binsOf(x, y, z, n, bin.data() + first);
+    for (std::size_t k = 0; k < n; ++k) update(range_m[k], bin[first + k]);
   }
   float rMin(uint32_t bin) const { return (*r_min_)[bin]; }
   // Whether every bin a sphere (centre c, sensor frame, radius rho) can reach holds a range
@@ -79,6 +80,15 @@ class RangeGrid {
   }
 
  private:
+  void update(float r, uint32_t& bin) {
+    if (!(std::isfinite(r) && r >= min_range_)) {
+      bin = kNoBin;
+      return;
+    }
+    float& slot = (*r_min_)[bin];
+    slot = std::min(slot, r);
+  }
+
   const detail::BinGrid& grid_;
   float min_range_;
   std::vector<float>* r_min_;
@@ -133,13 +143,12 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   visibleMask({}, culling);  // the same configuration errors as the culling itself
   const detail::BinGrid grid(culling);
   RangeGrid r_min(grid, culling);
-  // Per point taken (occluders first) its bin, and one block's sensor-frame points. Kept by the
-  // calling thread across calls; nothing below waits on TBB, so no other call can run on this
-  // thread in the meantime and share them. Only the bin is kept per point (4 bytes; millions of
-  // points on a long drive): the last pass walks the kept blocks again and recomputes each
-  // taken point's sensor-frame point and range, bit for bit as the first pass did.
+  // Per point taken (occluders first) its bin. Kept by the calling thread across calls; nothing
+  // below waits on TBB, so no other call can run on this thread in the meantime and share it.
+  // Only the bin is kept per point (4 bytes; millions of points on a long drive): the last pass
+  // walks the kept blocks again and recomputes each taken point's sensor-frame point and range,
+  // bit for bit as the first pass did.
   thread_local std::vector<uint32_t> bin;
-  thread_local std::vector<Eigen::Vector3f> block_points;
   bin.clear();
   r_min.addAll(occluders_sensor.data(), occluders_sensor.size(), bin);
   const double base = cullingTolerance(culling, 0.0);
@@ -169,13 +178,21 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   // Nearest first: a block hidden in every bin it can reach (with a margin for rounding) is
   // culled whole by the rule -- its points lie farther than r_min + T(r) everywhere, and the
   // final r_min is at most the one seen here -- and cannot lower an r_min: it is skipped.
-  // The sensor-frame point of sorted map point k (d = its offset from t), as gather() computes
-  // it; a block within range whole (1 mm to spare) needs no test per point.
-  const auto toSensor = [&](const Eigen::Vector3d& d) {
-    return (R_lidar_world * d).cast<float>().eval();
-  };
-  const auto taken = [&](const Eigen::Vector3d& d, bool whole) {
-    return whole || d.squaredNorm() <= r2;
+  // A block's points go to the sensor frame as gather() computes them (detail::toSensor), a
+  // chunk at a time; a block within range whole (1 mm to spare) needs no test per point.
+  const detail::SensorFrame frame(T_world_lidar);
+  alignas(32) float qx[detail::kSensorChunk], qy[detail::kSensorChunk], qz[detail::kSensorChunk],
+      range[detail::kSensorChunk];
+  alignas(32) uint32_t offset[detail::kSensorChunk];
+  // Per chunk of the block from point k0: f(k0, m), the m points taken in qx .. offset [0, m).
+  const auto forTaken = [&](uint32_t block, bool whole, const auto& f) {
+    const uint32_t end = blockEnd(block);
+    for (uint32_t k0 = blocks_[block].begin; k0 < end; k0 += detail::kSensorChunk) {
+      const std::size_t m = detail::toSensor(frame, points_.data() + k0,
+                                             std::min<std::size_t>(detail::kSensorChunk, end - k0),
+                                             r2, whole, qx, qy, qz, range, offset);
+      f(k0, m);
+    }
   };
   struct Kept {
     uint32_t block, first;  // first: the bin of its first point taken (after the occluders')
@@ -191,12 +208,8 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
     if (limit > 0 && r_min.allBelow(c.centre_sensor, block.radius_m, limit)) continue;
     const bool whole = c.centre_sensor.norm() + block.radius_m <= max_range_m - 1e-3;
     kept.push_back({c.block, static_cast<uint32_t>(bin.size()), whole});
-    block_points.clear();
-    for (uint32_t k = block.begin; k < blockEnd(c.block); ++k) {
-      const Eigen::Vector3d d = points_[k].cast<double>() - t;
-      if (taken(d, whole)) block_points.push_back(toSensor(d));
-    }
-    r_min.addAll(block_points.data(), block_points.size(), bin);
+    forTaken(c.block, whole,
+             [&](uint32_t, std::size_t m) { r_min.addAll(qx, qy, qz, range, m, bin); });
   }
 
   // The rule with the final r_min, exactly as visibleMask evaluates it.
@@ -213,17 +226,17 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   std::sort(kept.begin(), kept.end());
   for (const Kept& kb : kept) {
     uint32_t j = kb.first;
-    for (uint32_t k = blocks_[kb.block].begin; k < blockEnd(kb.block); ++k) {
-      const Eigen::Vector3d d = points_[k].cast<double>() - t;
-      if (!taken(d, kb.whole)) continue;
-      const Eigen::Vector3f q = toSensor(d);
-      const uint32_t bn = bin[j++];
-      const float range = q.norm();
-      if (!visible(bn, range) || (free_space && free_space->seenThroughInBin(bn, range))) continue;
-      points.push_back(q);
-      if (labels) labels->push_back(labels_[k]);
-      if (indices) indices->push_back(original_[k]);
-    }
+    forTaken(kb.block, kb.whole, [&](uint32_t k0, std::size_t m) {
+      for (std::size_t i = 0; i < m; ++i) {
+        const uint32_t bn = bin[j++];
+        const float r = range[i];
+        if (!visible(bn, r) || (free_space && free_space->seenThroughInBin(bn, r))) continue;
+        const uint32_t k = k0 + offset[i];
+        points.emplace_back(qx[i], qy[i], qz[i]);
+        if (labels) labels->push_back(labels_[k]);
+        if (indices) indices->push_back(original_[k]);
+      }
+    });
   }
 }
 

@@ -72,14 +72,4 @@ bool RawScanBins::builtWith(const SeenThroughConfig& c, const CullingConfig& cul
          culling.elevation_bin_deg == culling_elevation_deg_;
 }
 
-bool RawScanBins::seenThroughInBin(uint32_t culling_bin, float r) const {
-  if (!std::isfinite(r) || !(r > 0.f)) return false;
-  // (bin + 0.5) / cols lies at least 0.5 / cols from an integer, far above the rounding.
-  const auto row = static_cast<uint32_t>((culling_bin + 0.5) * inv_culling_cols_);
-  const uint32_t col = culling_bin - row * static_cast<uint32_t>(culling_grid_.cols);
-  const float nearest = nearest_m_[static_cast<std::size_t>(row_of_[row]) * cols_ + col_of_[col]];
-  const float beyond = r + static_cast<float>(config_.base_m + config_.alpha * r);
-  return std::isfinite(nearest) && nearest > beyond;  // an empty bin gives no evidence
-}
-
 }  // namespace unilips::densify

@@ -12,6 +12,7 @@
 // culling's bins (each culling bin belongs to the free-space bin holding its centre), so the
 // culling's last pass can apply the test from the bin and range it already has.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -46,7 +47,7 @@ class RawScanBins {
     return seenThroughInBin(culling_grid_.binOf(p_sensor), p_sensor.norm());
   }
   // The same for a point already binned by the culling (detail::BinGrid of `culling`), at
-  // range_m from the sensor.
+  // range_m from the sensor (inline: the dense frame's gather asks it for every visible point).
   bool seenThroughInBin(uint32_t culling_bin, float range_m) const;
 
  private:
@@ -59,5 +60,15 @@ class RawScanBins {
   std::vector<float> nearest_m_;           // per free-space bin, +inf when empty
   std::vector<uint32_t> raw_bins_;         // reset()'s culling bin per raw point (kept memory)
 };
+
+inline bool RawScanBins::seenThroughInBin(uint32_t culling_bin, float r) const {
+  if (!std::isfinite(r) || !(r > 0.f)) return false;
+  // (bin + 0.5) / cols lies at least 0.5 / cols from an integer, far above the rounding.
+  const auto row = static_cast<uint32_t>((culling_bin + 0.5) * inv_culling_cols_);
+  const uint32_t col = culling_bin - row * static_cast<uint32_t>(culling_grid_.cols);
+  const float nearest = nearest_m_[static_cast<std::size_t>(row_of_[row]) * cols_ + col_of_[col]];
+  const float beyond = r + static_cast<float>(config_.base_m + config_.alpha * r);
+  return std::isfinite(nearest) && nearest > beyond;  // an empty bin gives no evidence
+}
 
 }  // namespace unilips::densify

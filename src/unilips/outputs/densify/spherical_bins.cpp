@@ -66,4 +66,9 @@ void BinGrid::binsOf(const Eigen::Vector3f* points, std::size_t n, uint32_t* bin
   }
 }
 
+void BinGrid::binsOf(const float* x, const float* y, const float* z, std::size_t n,
+                     uint32_t* bins) const {
+  binLanes(*this, x, y, z, n, bins);
+}
+
 }  // namespace unilips::densify::detail

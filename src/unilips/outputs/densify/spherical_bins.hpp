@@ -56,6 +56,8 @@ struct BinGrid {
   // (spherical_bins.cpp, built so that the loop vectorises). A point that is not finite gets
   // some bin in range; callers that bin only finite points replace it.
   void binsOf(const Eigen::Vector3f* points, std::size_t n, uint32_t* bins) const;
+  // The same for points given by axis (x[k], y[k], z[k]), with no staging copy.
+  void binsOf(const float* x, const float* y, const float* z, std::size_t n, uint32_t* bins) const;
 };
 
 }  // namespace unilips::densify::detail

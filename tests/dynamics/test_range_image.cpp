@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "unilips/dynamics/cluster.hpp"
@@ -173,6 +174,67 @@ TEST(RangeImage, AtManyEqualsAt) {
   std::vector<float> none(3, -1.f);
   dynamics::RangeImage{}.atMany(x.data(), y.data(), z.data(), 3, none.data());
   EXPECT_EQ(none, std::vector<float>(3, 0.f));
+}
+
+// buildRangeImage (vectorised) equals the image built point by point from at()'s arithmetic
+// (fastAtan2, Eigen's squaredNorm) and a 3 x 3 min filter that wraps in azimuth, bit for bit:
+// a random scan with points nearer than the minimum range, on the +-180 deg seam, at the top
+// and bottom of the field of view, and not finite.
+TEST(RangeImage, BuildEqualsAPointByPointReference) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> az(-3.1416f, 3.1416f), el(-0.43f, 0.05f), r(0.2f, 90.f);
+  core::PointCloud scan;
+  for (int i = 0; i < 30000; ++i) {
+    const float a = az(rng), e = el(rng), d = r(rng);
+    scan.xyz.emplace_back(d * std::cos(e) * std::cos(a), d * std::cos(e) * std::sin(a),
+                          d * std::sin(e));
+  }
+  scan.xyz.emplace_back(-20.f, 0.f, 0.5f);
+  scan.xyz.emplace_back(-20.f, -0.f, 0.5f);
+  scan.xyz.emplace_back(-20.f, 1e-6f, -0.5f);
+  scan.xyz.emplace_back(std::nanf(""), 1.f, 1.f);
+  const dynamics::RangeImageConfig config;
+  const auto img = dynamics::buildRangeImage(scan, config);
+  ASSERT_FALSE(img.empty());
+
+  // The reference, from the same field of view.
+  const float min_sq = config.min_range_m * config.min_range_m;
+  float lo = 1e9f, hi = -1e9f;
+  for (const auto& p : scan.xyz) {
+    if (!(p.squaredNorm() >= min_sq)) continue;
+    const float e = dynamics::fastAtan2(p.z(), std::sqrt(p.x() * p.x() + p.y() * p.y()));
+    lo = std::min(lo, e), hi = std::max(hi, e);
+  }
+  ASSERT_EQ(img.el_min_rad, lo - 0.5f * img.res_rad);
+  ASSERT_EQ(img.rows, static_cast<int>((hi - img.el_min_rad) / img.res_rad) + 1);
+  const float none = std::numeric_limits<float>::max();
+  std::vector<float> raw(static_cast<std::size_t>(img.rows) * img.cols, none);
+  for (const auto& p : scan.xyz) {
+    if (!(p.squaredNorm() >= min_sq)) continue;
+    const float e = dynamics::fastAtan2(p.z(), std::sqrt(p.x() * p.x() + p.y() * p.y()));
+    const int row = std::min(img.rows - 1, static_cast<int>((e - img.el_min_rad) / img.res_rad));
+    int col =
+        static_cast<int>((dynamics::fastAtan2(p.y(), p.x()) + 3.14159265358979f) / img.res_rad);
+    col = col >= img.cols ? col - img.cols : (col < 0 ? col + img.cols : col);
+    float& px = raw[static_cast<std::size_t>(row) * img.cols + col];
+    px = std::min(px, std::sqrt(p.squaredNorm()));
+  }
+  std::size_t filled = 0;
+  for (int row = 0; row < img.rows; ++row)
+    for (int col = 0; col < img.cols; ++col) {
+      float m = none;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int rr = row + dr, cc = (col + dc + img.cols) % img.cols;
+          if (rr >= 0 && rr < img.rows)
+            m = std::min(m, raw[static_cast<std::size_t>(rr) * img.cols + cc]);
+        }
+      const float want = m == none ? 0.f : m;
+      const float got = img.min_range[static_cast<std::size_t>(row) * img.cols + col];
+      ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << row << " " << col;
+      filled += want > 0.f;
+    }
+  EXPECT_GT(filled, img.min_range.size() / 2);  // most pixels hold a return
 }
 
 TEST(Cluster, VoxelChainsLinkPoints) {

@@ -1,9 +1,12 @@
-// RangeImage::atMany: RangeImage::at over arrays. This file is compiled with -fno-math-errno and
+// RangeImage::atMany: RangeImage::at over arrays, and buildRangeImage's per-point arithmetic
+// (range_image_lanes.hpp). This file is compiled with -fno-math-errno and
 // -fno-trapping-math (CMakeLists.txt), which change no result but let the compiler turn the
 // pixel loop below into SIMD code (square roots need not set errno; the division of the angle
 // folding may run for lanes whose result is then discarded). The expressions are those of
 // at(), with fastAtan2's own arithmetic (atan_lanes.hpp), so the values are the same (test:
 // RangeImage.*).
+#include "unilips/dynamics/range_image_lanes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -35,7 +38,54 @@ UNILIPS_AVX2_CLONES void pixelLanes(const RangeImage& img, const float* px, cons
   }
 }
 
+// buildRangeImage's angles: the squared range as Eigen's squaredNorm() sums it for a 3-vector,
+// x^2 + (y^2 + z^2), and the elevation and column as at() computes them.
+UNILIPS_AVX2_CLONES void angleLanes(const float* px, const float* py, const float* pz,
+                                    std::size_t m, float res, int cols, float* r_sq, float* el,
+                                    int32_t* col) {
+  for (std::size_t i = 0; i < m; ++i) {
+    r_sq[i] = px[i] * px[i] + (py[i] * py[i] + pz[i] * pz[i]);
+    el[i] = atan2Lanes(pz[i], std::sqrt(px[i] * px[i] + py[i] * py[i]));
+    int c = static_cast<int>((atan2Lanes(py[i], px[i]) + kPi) / res);
+    col[i] = c >= cols ? c - cols : (c < 0 ? c + cols : c);
+  }
+}
+
+UNILIPS_AVX2_CLONES void rowLanes(const float* el, std::size_t n, float el_min, float res, int rows,
+                                  int32_t* row) {
+  for (std::size_t i = 0; i < n; ++i) {
+    // Below el_min (or NaN) t is not >= 0; int() of it would be undefined.
+    const float t = (el[i] - el_min) / res;
+    const int r = static_cast<int>(t >= 0.f && t < 1e9f ? t : 0.f);
+    row[i] = std::min(rows - 1, r);
+  }
+}
+
 }  // namespace
+
+namespace detail {
+
+void scanAngles(const Eigen::Vector3f* p, std::size_t n, float res_rad, int cols, float* r_sq,
+                float* el, int32_t* col) {
+  constexpr std::size_t kChunk = 256;  // coordinates staged per axis, on the stack
+  alignas(32) float x[kChunk], y[kChunk], z[kChunk];
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t m = std::min(kChunk, n - begin);
+    for (std::size_t k = 0; k < m; ++k) {
+      x[k] = p[begin + k].x();
+      y[k] = p[begin + k].y();
+      z[k] = p[begin + k].z();
+    }
+    angleLanes(x, y, z, m, res_rad, cols, r_sq + begin, el + begin, col + begin);
+  }
+}
+
+void rowsOf(const float* el, std::size_t n, float el_min_rad, float res_rad, int rows,
+            int32_t* row) {
+  rowLanes(el, n, el_min_rad, res_rad, rows, row);
+}
+
+}  // namespace detail
 
 void RangeImage::atMany(const float* x, const float* y, const float* z, std::size_t n,
                         float* out) const {

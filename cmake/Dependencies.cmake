@@ -22,3 +22,11 @@ foreach(component core imgproc imgcodecs)
     IMPORTED_LOCATION ${OpenCV_${component}_LIBRARY}
     INTERFACE_INCLUDE_DIRECTORIES ${OpenCV_INCLUDE_DIR})
 endforeach()
+
+# libdeflate (libdeflate-dev, no CMake config either): the zlib streams of the 16-bit PNG files.
+find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)
+find_library(LIBDEFLATE_LIBRARY deflate REQUIRED)
+add_library(libdeflate::libdeflate UNKNOWN IMPORTED)
+set_target_properties(libdeflate::libdeflate PROPERTIES
+  IMPORTED_LOCATION ${LIBDEFLATE_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${LIBDEFLATE_INCLUDE_DIR})

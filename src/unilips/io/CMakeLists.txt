@@ -3,6 +3,6 @@
 unilips_module(io
   SOURCES atomic_file.cpp error.cpp image_png.cpp kitti_bin.cpp kitti_calib.cpp kitti_odometry.cpp
           kitti_raw.cpp label_file.cpp label_table_file.cpp oxts.cpp ply.cpp poses_file.cpp sequence.cpp text.cpp
-          timestamps.cpp boxes_file.cpp
+          timestamps.cpp boxes_file.cpp png_gray16.cpp
   DEPS unilips::core opencv::core opencv::imgcodecs
-  PRIVATE_DEPS fmt::fmt spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS fmt::fmt spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json libdeflate::libdeflate)

@@ -8,6 +8,7 @@
 
 #include "unilips/io/atomic_file.hpp"
 #include "unilips/io/error.hpp"
+#include "unilips/io/png_gray16.hpp"
 
 namespace unilips::io {
 namespace fs = std::filesystem;
@@ -63,7 +64,8 @@ void writeDepthPng(const fs::path& path, const cv::Mat& depth_m) {
       dst[c] = static_cast<uint16_t>(q > 65535.0 ? 65535.0 : q);  // < 1/512 m rounds to "none"
     }
   }
-  encodePng(path, out);
+  const std::vector<uint8_t> png = detail::encodeGray16Png(out);
+  writeFileAtomic(path, png.data(), png.size());
 }
 
 cv::Mat readDepthPng(const fs::path& path) {
@@ -74,7 +76,8 @@ cv::Mat readDepthPng(const fs::path& path) {
 
 void writeLabelPng(const fs::path& path, const cv::Mat& labels) {
   requireType(path, labels, CV_16UC1, "CV_16UC1 label");
-  encodePng(path, labels);
+  const std::vector<uint8_t> png = detail::encodeGray16Png(labels);
+  writeFileAtomic(path, png.data(), png.size());
 }
 
 cv::Mat readLabelPng(const fs::path& path) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 
 #include "io_test_util.hpp"
 #include "unilips/core/se3.hpp"
@@ -93,6 +94,35 @@ TEST(KittiRaw, PointTimesFollowAzimuth) {
       EXPECT_NEAR(cloud.time_s[i], 0.25f * duration, 1e-3f);  // left: before forward
     }
   }
+}
+
+// The vectorised times against the convention's formula in double precision: within 1e-6 s of
+// a 0.1 s sweep for points all around (both sides of the +-180 deg seam, the axes, the sensor
+// itself), and inside [0, duration].
+TEST(KittiRaw, PointTimesMatchTheFormulaWithin1us) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-60.f, 60.f);
+  core::PointCloud cloud;
+  for (int i = 0; i < 20000; ++i) cloud.xyz.emplace_back(u(rng), u(rng), 0.1f * u(rng));
+  for (const float s : {1.f, -1.f})
+    cloud.xyz.insert(
+        cloud.xyz.end(),
+        {{-20.f, s * 1e-6f, 0.f}, {-20.f, s * 0.f, 0.f}, {s * 5.f, 0.f, 0.f}, {0.f, s * 5.f, 0.f}});
+  cloud.xyz.emplace_back(0.f, 0.f, 0.f);
+  const double duration = 0.1;
+  sweepPointTimes(cloud, duration);
+  ASSERT_EQ(cloud.time_s.size(), cloud.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.xyz[i];
+    ASSERT_GE(cloud.time_s[i], 0.0f) << i;
+    ASSERT_LE(cloud.time_s[i], static_cast<float>(duration)) << i;
+    // At the seam (y = +-0 behind the sensor) both ends of the sweep are right.
+    if (p.x() < 0.f && p.y() == 0.f) continue;
+    const double want = (M_PI - std::atan2(double(p.y()), double(p.x()))) / (2 * M_PI) * duration;
+    worst = std::max(worst, std::abs(cloud.time_s[i] - want));
+  }
+  EXPECT_LT(worst, 1e-6);
 }
 
 TEST(KittiRaw, ImuSamplesAreOxtsWithGravity) {

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <limits>
 
-#include "unilips/dynamics/atan_lanes.hpp"
+#include "unilips/core/atan_lanes.hpp"
 #include "unilips/dynamics/range_image_lanes.hpp"
 
 namespace unilips::dynamics {
 namespace {
 
-using detail::kPi;
+using core::detail::kPi;
 
 // Elevation of a sensor-frame direction, rad.
 float elevationOf(const Eigen::Vector3f& p) {
@@ -37,7 +37,7 @@ void minOfShifts(const float* in, std::size_t n, int w, float* out) {
 }  // namespace
 
 float fastAtan2(float y, float x) {
-  return detail::atan2Lanes(y, x);
+  return core::detail::atan2Lanes(y, x);
 }
 
 float RangeImage::at(const Eigen::Vector3f& p) const {

@@ -3,7 +3,7 @@
 // -fno-trapping-math (CMakeLists.txt), which change no result but let the compiler turn the
 // pixel loop below into SIMD code (square roots need not set errno; the division of the angle
 // folding may run for lanes whose result is then discarded). The expressions are those of
-// at(), with fastAtan2's own arithmetic (atan_lanes.hpp), so the values are the same (test:
+// at(), with fastAtan2's own arithmetic (core/atan_lanes.hpp), so the values are the same (test:
 // RangeImage.*).
 #include "unilips/dynamics/range_image_lanes.hpp"
 
@@ -11,15 +11,15 @@
 #include <cmath>
 #include <cstdint>
 
+#include "unilips/core/atan_lanes.hpp"
 #include "unilips/core/simd_clones.hpp"
-#include "unilips/dynamics/atan_lanes.hpp"
 #include "unilips/dynamics/range_image.hpp"
 
 namespace unilips::dynamics {
 namespace {
 
-using detail::atan2Lanes;
-using detail::kPi;
+using core::detail::atan2Lanes;
+using core::detail::kPi;
 
 // The pixel of each point, -1 outside the image. An AVX2 copy (8 lanes) is picked at load time
 // where the CPU has it: the same operations on wider registers (no fused multiply-add).

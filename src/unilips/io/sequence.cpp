@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -31,18 +30,6 @@ std::unique_ptr<Sequence> openSequence(const fs::path& dir) {
   throw InputError(dir,
                    "not a KITTI raw drive (no velodyne_points/) nor a KITTI odometry sequence "
                    "(no velodyne/)");
-}
-
-void sweepPointTimes(core::PointCloud& cloud, double duration_s) {
-  // Float math: atan2f's ~1e-7 rad error is ~2e-9 s of a 0.1 s sweep, and it is 2x faster.
-  constexpr float kPi = std::numbers::pi_v<float>;
-  const float d = static_cast<float>(std::max(0.0, duration_s));
-  const float scale = d / (2.0f * kPi);
-  cloud.time_s.resize(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f& p = cloud.xyz[i];
-    cloud.time_s[i] = std::clamp((kPi - std::atan2(p.y(), p.x())) * scale, 0.0f, d);
-  }
 }
 
 std::vector<fs::path> sortedFiles(const fs::path& dir, const std::string& ext) {

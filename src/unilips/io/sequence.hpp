@@ -62,7 +62,8 @@ std::unique_ptr<Sequence> openSequence(const std::filesystem::path& dir);
 // Per-point time within a sweep of the given duration (s), from the azimuth. Convention (KITTI
 // HDL-64E and our simulator): the sweep starts facing backwards (-x), rotates clockwise seen
 // from above (-x -> +y -> +x -> -y), and faces forward (+x) at mid-sweep:
-//   t = (pi - atan2(y, x)) / (2 pi) * duration, clamped to [0, duration].
+//   t = (pi - atan2(y, x)) / (2 pi) * duration, clamped to [0, duration],
+// with the fast atan2 (core/atan_lanes.hpp): within 1e-6 s of that for a 0.1 s sweep.
 void sweepPointTimes(core::PointCloud& cloud, double duration_s);
 
 // Throws std::out_of_range ("<what> index i out of range (n)") when i >= n.

@@ -1,10 +1,10 @@
 #pragma once
-// Internal to the range images (range_image.cpp, range_image_lanes.cpp): the one definition of
-// fastAtan2's arithmetic, written without branches so that loops over it vectorise.
+// The one definition of the fast atan2's arithmetic (dynamics::fastAtan2, the range images,
+// the scans' point times), written without branches so that loops over it vectorise.
 #include <algorithm>
 #include <cmath>
 
-namespace unilips::dynamics::detail {
+namespace unilips::core::detail {
 
 constexpr float kPi = 3.14159265358979f;
 
@@ -25,4 +25,4 @@ inline float atan2Lanes(float y, float x) {
   return mx == 0.f ? 0.f : r;
 }
 
-}  // namespace unilips::dynamics::detail
+}  // namespace unilips::core::detail

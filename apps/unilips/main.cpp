@@ -6,9 +6,13 @@
 
 #include "commands.hpp"
 #include "config_yaml.hpp"
+#include "unilips/pipeline/heap_pages.hpp"
 
 int main(int argc, char** argv) {
   using namespace unilips;
+  // The long commands restart once with huge pages for the heap (pipeline/heap_pages.hpp).
+  if (argc > 1 && (std::string(argv[1]) == "run" || std::string(argv[1]) == "demo"))
+    pipeline::restartWithHeapHugePages(argv);
   CLI::App app{
       "unilips: unified LiDAR pseudo-labels (semantics, boxes, dense depth) from "
       "unlabeled driving logs"};

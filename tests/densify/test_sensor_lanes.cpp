@@ -76,6 +76,22 @@ TEST(SensorLanes, EqualsTheEigenExpressionsToTheBit) {
       if (whole) {
         EXPECT_EQ(qx[n], -7.f);  // nothing written past n
       }
+      // The same from the points given by axis.
+      std::vector<float> x, y, z;
+      for (std::size_t k = 0; k < n; ++k)
+        x.push_back(p[k].x()), y.push_back(p[k].y()), z.push_back(p[k].z());
+      std::vector<float> ax(n + 1), ay(n + 1), az(n + 1), arange(n + 1);
+      std::vector<uint32_t> aoffset(n + 1);
+      ASSERT_EQ(toSensor(frame, x.data(), y.data(), z.data(), n, r2, whole, ax.data(), ay.data(),
+                         az.data(), arange.data(), aoffset.data()),
+                taken);
+      for (std::size_t i = 0; i < taken; ++i) {
+        ASSERT_EQ(aoffset[i], offset[i]) << i;
+        ASSERT_EQ(ax[i], qx[i]) << i;
+        ASSERT_EQ(ay[i], qy[i]) << i;
+        ASSERT_EQ(az[i], qz[i]) << i;
+        ASSERT_EQ(arange[i], range[i]) << i;
+      }
     }
     if (!whole) {
       EXPECT_GT(ref.offset.size(), 5000u);  // both sides of the range test are well filled

@@ -188,7 +188,7 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   const auto forTaken = [&](uint32_t block, bool whole, const auto& f) {
     const uint32_t end = blockEnd(block);
     for (uint32_t k0 = blocks_[block].begin; k0 < end; k0 += detail::kSensorChunk) {
-      const std::size_t m = detail::toSensor(frame, points_.data() + k0,
+      const std::size_t m = detail::toSensor(frame, x_.data() + k0, y_.data() + k0, z_.data() + k0,
                                              std::min<std::size_t>(detail::kSensorChunk, end - k0),
                                              r2, whole, qx, qy, qz, range, offset);
       f(k0, m);

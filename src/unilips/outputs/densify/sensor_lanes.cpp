@@ -45,22 +45,16 @@ SensorFrame::SensorFrame(const Eigen::Isometry3d& T_world_lidar) {
   for (int i = 0; i < 3; ++i) t[i] = T_world_lidar.translation()(i);
 }
 
-std::size_t toSensor(const SensorFrame& frame, const Eigen::Vector3f* p, std::size_t n, double r2,
-                     bool whole, float* qx, float* qy, float* qz, float* range_m,
-                     uint32_t* offset) {
+std::size_t toSensor(const SensorFrame& frame, const float* x, const float* y, const float* z,
+                     std::size_t n, double r2, bool whole, float* qx, float* qy, float* qz,
+                     float* range_m, uint32_t* offset) {
   std::size_t taken = 0;
-  alignas(32) float x[kSensorChunk], y[kSensorChunk], z[kSensorChunk];
   alignas(32) double d2[kSensorChunk];
   for (std::size_t begin = 0; begin < n; begin += kSensorChunk) {
     const std::size_t m = std::min(kSensorChunk, n - begin);
-    for (std::size_t k = 0; k < m; ++k) {
-      x[k] = p[begin + k].x();
-      y[k] = p[begin + k].y();
-      z[k] = p[begin + k].z();
-    }
     float *ox = qx + taken, *oy = qy + taken, *oz = qz + taken, *orange = range_m + taken;
     uint32_t* ooffset = offset + taken;
-    sensorLanes(frame, x, y, z, m, ox, oy, oz, orange, d2);
+    sensorLanes(frame, x + begin, y + begin, z + begin, m, ox, oy, oz, orange, d2);
     if (whole) {
       for (std::size_t k = 0; k < m; ++k) ooffset[k] = static_cast<uint32_t>(begin + k);
       taken += m;
@@ -74,6 +68,26 @@ std::size_t toSensor(const SensorFrame& frame, const Eigen::Vector3f* p, std::si
       o += d2[k] <= r2 ? 1 : 0;
     }
     taken += o;
+  }
+  return taken;
+}
+
+std::size_t toSensor(const SensorFrame& frame, const Eigen::Vector3f* p, std::size_t n, double r2,
+                     bool whole, float* qx, float* qy, float* qz, float* range_m,
+                     uint32_t* offset) {
+  std::size_t taken = 0;
+  alignas(32) float x[kSensorChunk], y[kSensorChunk], z[kSensorChunk];
+  for (std::size_t begin = 0; begin < n; begin += kSensorChunk) {
+    const std::size_t m = std::min(kSensorChunk, n - begin);
+    for (std::size_t k = 0; k < m; ++k) {
+      x[k] = p[begin + k].x();
+      y[k] = p[begin + k].y();
+      z[k] = p[begin + k].z();
+    }
+    const std::size_t got = toSensor(frame, x, y, z, m, r2, whole, qx + taken, qy + taken,
+                                     qz + taken, range_m + taken, offset + taken);
+    for (std::size_t k = 0; k < got; ++k) offset[taken + k] += static_cast<uint32_t>(begin);
+    taken += got;
   }
   return taken;
 }

@@ -22,6 +22,11 @@ struct SensorFrame {
 std::size_t toSensor(const SensorFrame& frame, const Eigen::Vector3f* p, std::size_t n, double r2,
                      bool whole, float* qx, float* qy, float* qz, float* range_m, uint32_t* offset);
 
+// The same for points given by axis (x[k], y[k], z[k]), with no staging copy.
+std::size_t toSensor(const SensorFrame& frame, const float* x, const float* y, const float* z,
+                     std::size_t n, double r2, bool whole, float* qx, float* qy, float* qz,
+                     float* range_m, uint32_t* offset);
+
 // Points taken per call of toSensor at most when its arrays live on the caller's stack.
 constexpr std::size_t kSensorChunk = 256;
 

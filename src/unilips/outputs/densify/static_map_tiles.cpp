@@ -134,13 +134,13 @@ StaticMapTiles::StaticMapTiles(const std::vector<Eigen::Vector3f>& points,
       }
     }
   });
-  points_.resize(original_.size());
+  x_.resize(original_.size()), y_.resize(original_.size()), z_.resize(original_.size());
   labels_.resize(original_.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, original_.size(), 16384),
                     [&](const auto& r) {
                       for (std::size_t k = r.begin(); k != r.end(); ++k) {
                         const uint32_t i = original_[k];
-                        points_[k] = points[i];
+                        x_[k] = points[i].x(), y_[k] = points[i].y(), z_[k] = points[i].z();
                         labels_[k] = labels.empty() ? uint16_t{0} : labels[i];
                       }
                     });
@@ -154,15 +154,15 @@ StaticMapTiles::StaticMapTiles(const std::vector<Eigen::Vector3f>& points,
   // Each block's bounding sphere: the centre of its points' box, the farthest point from it.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks_.size(), 1024), [&](const auto& r) {
     for (std::size_t b = r.begin(); b != r.end(); ++b) {
-      Eigen::Vector3f lo = points_[blocks_[b].begin], hi = lo;
+      Eigen::Vector3f lo = point(blocks_[b].begin), hi = lo;
       for (uint32_t k = blocks_[b].begin; k < blockEnd(b); ++k) {
-        lo = lo.cwiseMin(points_[k]);
-        hi = hi.cwiseMax(points_[k]);
+        lo = lo.cwiseMin(point(k));
+        hi = hi.cwiseMax(point(k));
       }
       const Eigen::Vector3d centre = 0.5 * (lo.cast<double>() + hi.cast<double>());
       double radius = 0;
       for (uint32_t k = blocks_[b].begin; k < blockEnd(b); ++k)
-        radius = std::max(radius, (points_[k].cast<double>() - centre).norm());
+        radius = std::max(radius, (point(k).cast<double>() - centre).norm());
       blocks_[b].centre = centre.cast<float>();
       // The float centre moved by at most half an ulp per coordinate: covered by the margin.
       blocks_[b].radius_m = static_cast<float>(radius * (1 + 1e-6) + 1e-4);
@@ -188,7 +188,7 @@ std::vector<std::size_t> StaticMapTiles::tilesInRange(const Eigen::Vector3d& t, 
 
 MapCrop StaticMapTiles::gather(const Eigen::Isometry3d& T_world_lidar, double max_range_m) const {
   MapCrop crop;
-  if (!(max_range_m >= 0.0) || points_.empty()) return crop;
+  if (!(max_range_m >= 0.0) || x_.empty()) return crop;
   const Eigen::Vector3d t = T_world_lidar.translation();
   const Eigen::Matrix3d R_lidar_world = T_world_lidar.rotation().transpose();
   const double r2 = max_range_m * max_range_m;
@@ -200,7 +200,7 @@ MapCrop StaticMapTiles::gather(const Eigen::Isometry3d& T_world_lidar, double ma
     for (std::size_t j = r.begin(); j != r.end(); ++j) {
       const uint32_t end = blockBegin(tile_block_[tiles[j] + 1]);
       for (uint32_t k = blockBegin(tile_block_[tiles[j]]); k < end; ++k)
-        if ((points_[k].cast<double>() - t).squaredNorm() <= r2) hits[j].push_back(k);
+        if ((point(k).cast<double>() - t).squaredNorm() <= r2) hits[j].push_back(k);
     }
   });
   std::vector<std::size_t> offset(tiles.size() + 1, 0);
@@ -212,7 +212,7 @@ MapCrop StaticMapTiles::gather(const Eigen::Isometry3d& T_world_lidar, double ma
     for (std::size_t j = r.begin(); j != r.end(); ++j) {
       std::size_t o = offset[j];
       for (uint32_t k : hits[j]) {
-        const Eigen::Vector3d d = points_[k].cast<double>() - t;
+        const Eigen::Vector3d d = point(k).cast<double>() - t;
         crop.points_sensor[o] = (R_lidar_world * d).cast<float>();
         crop.labels[o] = labels_[k];
         crop.indices[o] = original_[k];

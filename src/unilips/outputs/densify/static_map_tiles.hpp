@@ -80,7 +80,7 @@ class StaticMapTiles {
                      std::vector<Eigen::Vector3f>& points, std::vector<uint16_t>* labels,
                      std::vector<uint8_t>& occluder_visible) const;
 
-  std::size_t size() const { return points_.size(); }
+  std::size_t size() const { return x_.size(); }
   std::size_t tileCount() const { return tile_keys_.size(); }
   std::size_t blockCount() const { return blocks_.size(); }
 
@@ -94,8 +94,9 @@ class StaticMapTiles {
   std::vector<std::size_t> tilesInRange(const Eigen::Vector3d& t, double r) const;
   // First sorted point of block b (b = blockCount(): one past the last point).
   uint32_t blockBegin(std::size_t b) const {
-    return b < blocks_.size() ? blocks_[b].begin : static_cast<uint32_t>(points_.size());
+    return b < blocks_.size() ? blocks_[b].begin : static_cast<uint32_t>(x_.size());
   }
+  Eigen::Vector3f point(std::size_t k) const { return {x_[k], y_[k], z_[k]}; }
   uint32_t blockEnd(std::size_t b) const { return blockBegin(b + 1); }
   // gatherVisible's body: visible map points appended to points, and to labels and indices
   // unless null.
@@ -106,11 +107,13 @@ class StaticMapTiles {
                      std::vector<uint32_t>* indices, std::vector<uint8_t>& occluder_visible) const;
 
   double tile_m_;
-  std::vector<Eigen::Vector3f> points_;  // sorted by tile, block, original index
-  std::vector<uint16_t> labels_;         // sorted like points_
-  std::vector<uint32_t> original_;       // original index of each sorted point
-  std::vector<int64_t> tile_keys_;       // sorted keys of the non-empty tiles
-  std::vector<uint32_t> tile_block_;     // tile k holds blocks [tile_block_[k], tile_block_[k+1])
+  // The points by axis (the gather's loops read them a chunk at a time), sorted by tile, block,
+  // original index; labels and original indices sorted alike.
+  std::vector<float> x_, y_, z_;
+  std::vector<uint16_t> labels_;
+  std::vector<uint32_t> original_;
+  std::vector<int64_t> tile_keys_;    // sorted keys of the non-empty tiles
+  std::vector<uint32_t> tile_block_;  // tile k holds blocks [tile_block_[k], tile_block_[k+1])
   std::vector<Block> blocks_;
 };
 

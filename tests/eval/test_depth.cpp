@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "unilips/eval/depth.hpp"
+#include "unilips/eval/range_counts.hpp"
 #include "unilips/io/image_png.hpp"
 
 namespace {
@@ -231,4 +233,27 @@ TEST(DepthMetrics, DensityCountsEqualABinarySearchOfEigenNorms) {
   EXPECT_EQ(acc.denseCounts(), want);
   EXPECT_EQ(acc.rawCounts(), std::vector<std::size_t>(3, 0));
   EXPECT_GT(want[2], 500u);  // every bin is well filled
+}
+
+// The row binning of the ground truth (branch-free, vectorised) equals binOf on every finite
+// depth above 0 and gives -1 to the rest: edges hit exactly, beyond the last edge, 0, negative,
+// NaN and infinite depths, rows longer and shorter than its chunk.
+TEST(DepthMetrics, RowBinsEqualBinOf) {
+  const std::vector<double> edges = {0, 80, 150, 250};
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> depth(-10.f, 300.f);
+  std::vector<float> v;
+  for (int i = 0; i < 3000; ++i) v.push_back(depth(rng));
+  for (const float e : {0.f, 80.f, 150.f, 250.f, -0.f, 1e-30f, 249.99998f}) v.push_back(e);
+  v.push_back(std::numeric_limits<float>::quiet_NaN());
+  v.push_back(std::numeric_limits<float>::infinity());
+  for (const std::size_t n : {v.size(), std::size_t{513}, std::size_t{7}}) {
+    std::vector<int32_t> bins(n, 99);
+    unilips::eval::detail::depthBins(v.data(), n, edges, bins.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool valid = v[i] > 0.f && std::isfinite(v[i]);
+      const int want = valid ? unilips::eval::detail::binOf(edges, v[i]) : -1;
+      ASSERT_EQ(bins[i], want) << i << ": " << v[i];
+    }
+  }
 }

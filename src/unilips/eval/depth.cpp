@@ -63,12 +63,15 @@ DepthEvaluator::ImageSums DepthEvaluator::imageSums(const cv::Mat& gt_m,
   checkImages(gt_m, pred_m, "DepthEvaluator::add");
   ImageSums image{std::vector<Sums>(bins_.size()), std::vector<std::size_t>(bins_.size(), 0),
                   std::vector<std::size_t>(bins_.size(), 0)};
+  // The ground truth's bins a row at a time (a loop without branches), then the sums in pixel
+  // order, as one pass would add them.
+  std::vector<int32_t> bins(static_cast<std::size_t>(gt_m.cols));
   for (int v = 0; v < gt_m.rows; ++v) {
     const float* gt = gt_m.ptr<float>(v);
     const float* pred = pred_m.ptr<float>(v);
+    detail::depthBins(gt, bins.size(), config_.bin_edges_m, bins.data());
     for (int u = 0; u < gt_m.cols; ++u) {
-      if (!valid(gt[u])) continue;
-      const int k = binOf(config_.bin_edges_m, gt[u]);
+      const int k = bins[static_cast<std::size_t>(u)];
       if (k < 0) continue;
       const auto bin = static_cast<std::size_t>(k);
       ++image.gt_pixels[bin];

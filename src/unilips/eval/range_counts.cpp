@@ -27,7 +27,34 @@ UNILIPS_AVX2_CLONES std::size_t countAtLeast(const double* r, std::size_t n, dou
   return count;
 }
 
+// at_least[i] += 1 where v[i] >= e (NaN is not).
+UNILIPS_AVX2_CLONES void addAtLeast(const double* v, std::size_t n, double e, int32_t* at_least) {
+  for (std::size_t i = 0; i < n; ++i) at_least[i] += v[i] >= e ? 1 : 0;
+}
+
 }  // namespace
+
+void depthBins(const float* v, std::size_t n, const std::vector<double>& edges, int32_t* bin) {
+  // binOf: the number of edges <= v, less one, inside [edges.front(), edges.back()); here per
+  // edge over a chunk of pixels.
+  constexpr std::size_t kChunk = 512;
+  alignas(32) double d[kChunk];
+  alignas(32) int32_t count[kChunk];
+  const double lo = edges.front(), hi = edges.back();
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t m = std::min(kChunk, n - begin);
+    for (std::size_t i = 0; i < m; ++i) {
+      d[i] = static_cast<double>(v[begin + i]);
+      count[i] = 0;
+    }
+    for (const double e : edges) addAtLeast(d, m, e, count);
+    for (std::size_t i = 0; i < m; ++i) {
+      const float f = v[begin + i];
+      const bool ok = f > 0.f && std::isfinite(f) && d[i] >= lo && d[i] < hi;
+      bin[begin + i] = ok ? count[i] - 1 : -1;
+    }
+  }
+}
 
 void countRanges(const std::vector<Eigen::Vector3f>& points, const std::vector<double>& edges,
                  std::vector<std::size_t>& counts) {

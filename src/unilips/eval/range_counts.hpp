@@ -2,6 +2,7 @@
 // Internal to the depth metrics (depth.cpp): the range bins, and points counted by them.
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace unilips::eval::detail {
@@ -20,5 +21,9 @@ inline int binOf(const std::vector<double>& edges, double v) {
 // [edges[k], edges[k + 1]); edges increase strictly, counts has edges.size() - 1 entries.
 void countRanges(const std::vector<Eigen::Vector3f>& points, const std::vector<double>& edges,
                  std::vector<std::size_t>& counts);
+
+// bin[i] = binOf(edges, v[i]) for the depths v[i] > 0 that are finite, -1 for the others; a
+// loop without branches (for the depth metrics' pass over every ground-truth pixel).
+void depthBins(const float* v, std::size_t n, const std::vector<double>& edges, int32_t* bin);
 
 }  // namespace unilips::eval::detail

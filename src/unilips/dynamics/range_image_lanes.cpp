@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "unilips/core/atan_lanes.hpp"
+#include "unilips/core/axis_chunks.hpp"
 #include "unilips/core/simd_clones.hpp"
 #include "unilips/dynamics/range_image.hpp"
 
@@ -67,17 +68,10 @@ namespace detail {
 
 void scanAngles(const Eigen::Vector3f* p, std::size_t n, float res_rad, int cols, float* r_sq,
                 float* el, int32_t* col) {
-  constexpr std::size_t kChunk = 256;  // coordinates staged per axis, on the stack
-  alignas(32) float x[kChunk], y[kChunk], z[kChunk];
-  for (std::size_t begin = 0; begin < n; begin += kChunk) {
-    const std::size_t m = std::min(kChunk, n - begin);
-    for (std::size_t k = 0; k < m; ++k) {
-      x[k] = p[begin + k].x();
-      y[k] = p[begin + k].y();
-      z[k] = p[begin + k].z();
-    }
-    angleLanes(x, y, z, m, res_rad, cols, r_sq + begin, el + begin, col + begin);
-  }
+  core::forAxisChunks(
+      p, n, [&](std::size_t begin, std::size_t m, const float* x, const float* y, const float* z) {
+        angleLanes(x, y, z, m, res_rad, cols, r_sq + begin, el + begin, col + begin);
+      });
 }
 
 void rowsOf(const float* el, std::size_t n, float el_min_rad, float res_rad, int rows,

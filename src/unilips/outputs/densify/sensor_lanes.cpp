@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "unilips/core/axis_chunks.hpp"
 #include "unilips/core/simd_clones.hpp"
 
 namespace unilips::densify::detail {
@@ -76,19 +77,13 @@ std::size_t toSensor(const SensorFrame& frame, const Eigen::Vector3f* p, std::si
                      bool whole, float* qx, float* qy, float* qz, float* range_m,
                      uint32_t* offset) {
   std::size_t taken = 0;
-  alignas(32) float x[kSensorChunk], y[kSensorChunk], z[kSensorChunk];
-  for (std::size_t begin = 0; begin < n; begin += kSensorChunk) {
-    const std::size_t m = std::min(kSensorChunk, n - begin);
-    for (std::size_t k = 0; k < m; ++k) {
-      x[k] = p[begin + k].x();
-      y[k] = p[begin + k].y();
-      z[k] = p[begin + k].z();
-    }
-    const std::size_t got = toSensor(frame, x, y, z, m, r2, whole, qx + taken, qy + taken,
-                                     qz + taken, range_m + taken, offset + taken);
-    for (std::size_t k = 0; k < got; ++k) offset[taken + k] += static_cast<uint32_t>(begin);
-    taken += got;
-  }
+  core::forAxisChunks<kSensorChunk>(
+      p, n, [&](std::size_t begin, std::size_t m, const float* x, const float* y, const float* z) {
+        const std::size_t got = toSensor(frame, x, y, z, m, r2, whole, qx + taken, qy + taken,
+                                         qz + taken, range_m + taken, offset + taken);
+        for (std::size_t k = 0; k < got; ++k) offset[taken + k] += static_cast<uint32_t>(begin);
+        taken += got;
+      });
   return taken;
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "unilips/core/axis_chunks.hpp"
 #include "unilips/core/simd_clones.hpp"
 
 namespace unilips::densify::detail {
@@ -53,17 +54,9 @@ UNILIPS_AVX2_CLONES void binLanes(const BinGrid& g, const float* x, const float*
 }  // namespace
 
 void BinGrid::binsOf(const Eigen::Vector3f* points, std::size_t n, uint32_t* bins) const {
-  constexpr std::size_t kChunk = 256;  // coordinates staged per axis, on the stack
-  alignas(16) float x[kChunk], y[kChunk], z[kChunk];
-  for (std::size_t begin = 0; begin < n; begin += kChunk) {
-    const std::size_t m = std::min(kChunk, n - begin);
-    for (std::size_t k = 0; k < m; ++k) {
-      x[k] = points[begin + k].x();
-      y[k] = points[begin + k].y();
-      z[k] = points[begin + k].z();
-    }
-    binLanes(*this, x, y, z, m, bins + begin);
-  }
+  core::forAxisChunks(points, n,
+                      [&](std::size_t begin, std::size_t m, const float* x, const float* y,
+                          const float* z) { binLanes(*this, x, y, z, m, bins + begin); });
 }
 
 void BinGrid::binsOf(const float* x, const float* y, const float* z, std::size_t n,

@@ -20,8 +20,6 @@ void checkEdges(const std::vector<double>& edges) {
   if (!ok) throw std::invalid_argument("depth metrics: need >= 2 strictly increasing bin edges");
 }
 
-using detail::binOf;
-
 bool valid(float d) {
   return d > 0.f && std::isfinite(d);
 }
@@ -41,13 +39,11 @@ std::vector<double> ratios(const std::vector<std::size_t>& dense,
 
 void countDepths(const cv::Mat& depth, const std::vector<double>& edges,
                  std::vector<std::size_t>& counts) {
+  std::vector<int32_t> bins(static_cast<std::size_t>(depth.cols));
   for (int v = 0; v < depth.rows; ++v) {
-    const float* row = depth.ptr<float>(v);
-    for (int u = 0; u < depth.cols; ++u) {
-      if (!valid(row[u])) continue;
-      const int k = binOf(edges, row[u]);
+    detail::depthBins(depth.ptr<float>(v), bins.size(), edges, bins.data());
+    for (const int32_t k : bins)
       if (k >= 0) ++counts[static_cast<std::size_t>(k)];
-    }
   }
 }
 

@@ -19,12 +19,18 @@ void restartWithHeapHugePages(char** argv) {
 #if defined(__linux__) && defined(__GLIBC__)
   const char* opt_out = std::getenv("UNILIPS_HEAP_HUGE_PAGES");
   if (opt_out && std::strcmp(opt_out, "0") == 0) return;
-  const std::optional<std::string> tunables =
-      tunablesWithHeapHugePages(std::getenv("GLIBC_TUNABLES"));
+  const char* before = std::getenv("GLIBC_TUNABLES");
+  const std::optional<std::string> tunables = tunablesWithHeapHugePages(before);
   if (!tunables) return;  // set already: by the user, or by this restart
+  const std::optional<std::string> kept =
+      before ? std::optional<std::string>(before) : std::nullopt;
   if (::setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0) return;
   ::execv("/proc/self/exe", argv);
-  ::unsetenv("GLIBC_TUNABLES");  // exec failed (no /proc?): go on without
+  // The exec failed (no /proc?): go on as started, the user's own tunables as they were.
+  if (kept)
+    ::setenv("GLIBC_TUNABLES", kept->c_str(), 1);
+  else
+    ::unsetenv("GLIBC_TUNABLES");
 #else
   (void)argv;
 #endif

@@ -13,7 +13,9 @@ find_package(Ceres REQUIRED)
 # LibTorch (libtorch-dev) is used by one library only, src/unilips/fseg (the f_seg ensemble).
 find_package(Torch REQUIRED)
 
-# The narrow OpenCV packages ship no CMake config: find headers and libraries by hand.
+# The narrow OpenCV packages ship no CMake config: find headers and libraries by hand. The
+# program itself does not link imgcodecs (its 140 shared libraries cost each start 0.17 s); the
+# tests use it as an independent PNG reader.
 find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(component core imgproc imgcodecs)
   find_library(OpenCV_${component}_LIBRARY opencv_${component} REQUIRED)
@@ -22,6 +24,9 @@ foreach(component core imgproc imgcodecs)
     IMPORTED_LOCATION ${OpenCV_${component}_LIBRARY}
     INTERFACE_INCLUDE_DIRECTORIES ${OpenCV_INCLUDE_DIR})
 endforeach()
+
+# libpng (libpng-dev): PNG decoding (CMake's FindPNG gives PNG::PNG).
+find_package(PNG REQUIRED)
 
 # libdeflate (libdeflate-dev, no CMake config either): the zlib streams of the 16-bit PNG files.
 find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)

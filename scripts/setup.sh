@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libnanoflann-dev libtbb-dev libembree-dev
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libdeflate-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libdeflate-dev libpng-dev
   libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libtorch-dev
 )

@@ -256,7 +256,8 @@ TEST(BadInput, DepthPngThatIsNot16Bit) {
   EXPECT_TRUE(contains(msg, (tmp / "rgb.png").string())) << msg;
   EXPECT_TRUE(contains(msg, "not a 16-bit single-channel PNG")) << msg;
   writeText(tmp / "junk.png", "not a png");
-  EXPECT_TRUE(contains(inputErrorOf([&] { readColorImage(tmp / "junk.png"); }), "cannot decode"));
+  EXPECT_TRUE(contains(inputErrorOf([&] { readColorImage(tmp / "junk.png"); }), "not a PNG file"));
+  EXPECT_TRUE(contains(msg, "(8-bit RGB)")) << msg;
 }
 
 }  // namespace

@@ -1,14 +1,13 @@
 #include "unilips/io/image_png.hpp"
 
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "unilips/io/atomic_file.hpp"
 #include "unilips/io/error.hpp"
-#include "unilips/io/png_gray16.hpp"
+#include "unilips/io/png_codec.hpp"
 
 namespace unilips::io {
 namespace fs = std::filesystem;
@@ -21,29 +20,30 @@ void requireType(const fs::path& path, const cv::Mat& m, int type, const char* w
   }
 }
 
-void encodePng(const fs::path& path, const cv::Mat& image) {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) {
-    throw std::runtime_error(path.string() + ": cannot write (PNG encoding failed)");
-  }
+void writePng(const fs::path& path, const cv::Mat& image) {
+  const std::vector<uint8_t> png = detail::encodePng(image);
   writeFileAtomic(path, png.data(), png.size());
 }
 
-cv::Mat decode(const fs::path& path, int flags) {
-  const std::string bytes = readFileBytes(path);
-  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-  cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(buffer, flags);
-  if (image.empty()) throw InputError(path, "cannot decode image");
-  return image;
+cv::Mat decode(const fs::path& path, const std::string& bytes, detail::PngPixels pixels) {
+  try {
+    return detail::decodePng(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), pixels);
+  } catch (const std::runtime_error& e) {
+    throw InputError(path, e.what());
+  }
+}
+
+cv::Mat decode(const fs::path& path, detail::PngPixels pixels) {
+  return decode(path, readFileBytes(path), pixels);
 }
 
 cv::Mat decode16(const fs::path& path) {
-  cv::Mat image = decode(path, cv::IMREAD_UNCHANGED);
-  if (image.type() != CV_16UC1) {
-    throw InputError(
-        path, "not a 16-bit single-channel PNG (OpenCV type " + std::to_string(image.type()) + ")");
-  }
-  return image;
+  const std::string bytes = readFileBytes(path);
+  const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
+  const std::string kind = detail::describePng(data, bytes.size());
+  if (!kind.empty() && !detail::isGrey16(data, bytes.size()))
+    throw InputError(path, "not a 16-bit single-channel PNG (" + kind + ")");
+  return decode(path, bytes, detail::PngPixels::samples);
 }
 
 }  // namespace
@@ -64,8 +64,7 @@ void writeDepthPng(const fs::path& path, const cv::Mat& depth_m) {
       dst[c] = static_cast<uint16_t>(q > 65535.0 ? 65535.0 : q);  // < 1/512 m rounds to "none"
     }
   }
-  const std::vector<uint8_t> png = detail::encodeGray16Png(out);
-  writeFileAtomic(path, png.data(), png.size());
+  writePng(path, out);
 }
 
 cv::Mat readDepthPng(const fs::path& path) {
@@ -76,8 +75,7 @@ cv::Mat readDepthPng(const fs::path& path) {
 
 void writeLabelPng(const fs::path& path, const cv::Mat& labels) {
   requireType(path, labels, CV_16UC1, "CV_16UC1 label");
-  const std::vector<uint8_t> png = detail::encodeGray16Png(labels);
-  writeFileAtomic(path, png.data(), png.size());
+  writePng(path, labels);
 }
 
 cv::Mat readLabelPng(const fs::path& path) {
@@ -88,11 +86,15 @@ void writeRgbPng(const fs::path& path, const cv::Mat& bgr) {
   if (bgr.empty() || (bgr.type() != CV_8UC3 && bgr.type() != CV_8UC1)) {
     throw std::invalid_argument(path.string() + ": expected a non-empty CV_8UC3 or CV_8UC1 image");
   }
-  encodePng(path, bgr);
+  writePng(path, bgr);
+}
+
+cv::Mat readGreyPng(const fs::path& path) {
+  return decode(path, detail::PngPixels::samples);
 }
 
 cv::Mat readColorImage(const fs::path& path) {
-  return decode(path, cv::IMREAD_COLOR);
+  return decode(path, detail::PngPixels::bgr8);
 }
 
 }  // namespace unilips::io

@@ -1,10 +1,10 @@
 #include "unilips/pipeline/label_source.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "unilips/image/label_image.hpp"
 #include "unilips/io/error.hpp"
+#include "unilips/io/image_png.hpp"
 #include "unilips/io/label_table_file.hpp"
 
 namespace unilips::pipeline {
@@ -32,10 +32,7 @@ cv::Mat FolderLabelSource::labels(std::size_t camera, std::size_t frame) const {
   const core::Camera& cam = seq_.cameras().at(camera);
   const fs::path path = folder_ / cam.name / (seq_.frameName(frame) + ".png");
   if (!fs::exists(path)) return {};
-  const cv::Mat raw = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw io::InputError(path, "cannot be decoded as an image");
-  if (raw.channels() != 1 || (raw.depth() != CV_8U && raw.depth() != CV_16U))
-    throw io::InputError(path, "is not a single-channel 8- or 16-bit label map");
+  const cv::Mat raw = io::readGreyPng(path);  // 8- or 16-bit greyscale, else InputError
   if (raw.cols != cam.width || raw.rows != cam.height)
     throw io::InputError(path, "is " + std::to_string(raw.cols) + "x" + std::to_string(raw.rows) +
                                    " but camera " + cam.name + " is " + std::to_string(cam.width) +

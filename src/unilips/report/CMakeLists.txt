@@ -3,4 +3,4 @@
 unilips_module(report
   SOURCES draw.cpp birds_eye.cpp scan_view.cpp depth_view.cpp bar_chart.cpp html.cpp report.cpp
   DEPS unilips::io unilips::core opencv::core
-  PRIVATE_DEPS unilips::densify opencv::imgproc opencv::imgcodecs nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS unilips::densify opencv::imgproc nlohmann_json::nlohmann_json)

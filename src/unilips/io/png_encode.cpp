@@ -1,9 +1,7 @@
-// encodeGray16Png: the PNG container (ISO/IEC 15948, "PNG (Portable Network Graphics)
+// encodePng: the PNG container (ISO/IEC 15948, "PNG (Portable Network Graphics)
 // Specification"): the signature, IHDR, one IDAT holding the zlib stream of the scanlines (each
 // a filter byte, 0 = none, then big-endian samples), IEND; every chunk is length, type, data
 // and the CRC-32 of type and data.
-#include "unilips/io/png_gray16.hpp"
-
 #include <libdeflate.h>
 
 #include <array>
@@ -11,6 +9,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "unilips/io/png_codec.hpp"
 
 namespace unilips::io::detail {
 namespace {
@@ -44,25 +44,43 @@ libdeflate_compressor* compressor() {
   return c.get();
 }
 
+// The scanlines of row r: the filter byte (0, none), then the samples, big-endian (16 bit) or
+// in RGB order (colour).
+void putRow(const cv::Mat& image, int r, uint8_t* dst) {
+  *dst++ = 0;
+  const auto width = static_cast<std::size_t>(image.cols);
+  if (image.type() == CV_16UC1) {
+    const uint16_t* src = image.ptr<uint16_t>(r);
+    for (std::size_t c = 0; c < width; ++c) {
+      dst[2 * c] = static_cast<uint8_t>(src[c] >> 8);
+      dst[2 * c + 1] = static_cast<uint8_t>(src[c] & 0xff);
+    }
+  } else if (image.type() == CV_8UC3) {
+    const uint8_t* src = image.ptr<uint8_t>(r);
+    for (std::size_t c = 0; c < width; ++c) {
+      dst[3 * c] = src[3 * c + 2];
+      dst[3 * c + 1] = src[3 * c + 1];
+      dst[3 * c + 2] = src[3 * c];
+    }
+  } else {
+    std::memcpy(dst, image.ptr<uint8_t>(r), width);
+  }
+}
+
 }  // namespace
 
-std::vector<uint8_t> encodeGray16Png(const cv::Mat& image) {
-  if (image.empty() || image.type() != CV_16UC1)
-    throw std::invalid_argument("encodeGray16Png: a non-empty CV_16UC1 image expected");
+std::vector<uint8_t> encodePng(const cv::Mat& image) {
+  const int type = image.type();
+  if (image.empty() || (type != CV_8UC1 && type != CV_16UC1 && type != CV_8UC3))
+    throw std::invalid_argument(
+        "encodePng: a non-empty CV_8UC1, CV_16UC1 or CV_8UC3 image expected");
   const auto width = static_cast<std::size_t>(image.cols);
   const auto height = static_cast<std::size_t>(image.rows);
-  const std::size_t row_bytes = 1 + 2 * width;
+  const std::size_t row_bytes = 1 + image.elemSize() * width;
   thread_local std::vector<uint8_t> scanlines, stream;  // reused by the thread's next image
   scanlines.resize(row_bytes * height);
-  for (std::size_t r = 0; r < height; ++r) {
-    const uint16_t* src = image.ptr<uint16_t>(static_cast<int>(r));
-    uint8_t* dst = &scanlines[r * row_bytes];
-    dst[0] = 0;  // filter: none
-    for (std::size_t c = 0; c < width; ++c) {
-      dst[1 + 2 * c] = static_cast<uint8_t>(src[c] >> 8);
-      dst[2 + 2 * c] = static_cast<uint8_t>(src[c] & 0xff);
-    }
-  }
+  for (std::size_t r = 0; r < height; ++r)
+    putRow(image, static_cast<int>(r), &scanlines[r * row_bytes]);
   libdeflate_compressor* c = compressor();
   stream.resize(libdeflate_zlib_compress_bound(c, scanlines.size()));
   const std::size_t stream_bytes =
@@ -74,8 +92,9 @@ std::vector<uint8_t> encodeGray16Png(const cv::Mat& image) {
   std::array<uint8_t, 13> header{};
   putBigEndian32(&header[0], static_cast<uint32_t>(width));
   putBigEndian32(&header[4], static_cast<uint32_t>(height));
-  header[8] = 16;  // bit depth
-  header[9] = 0;   // colour type: greyscale; compression, filter and interlace methods 0
+  header[8] = type == CV_16UC1 ? 16 : 8;  // bit depth
+  header[9] = type == CV_8UC3 ? 2 : 0;    // colour type: RGB or greyscale
+  // compression, filter and interlace methods 0
   appendChunk(png, "IHDR", header.data(), header.size());
   appendChunk(png, "IDAT", stream.data(), stream_bytes);
   appendChunk(png, "IEND", nullptr, 0);

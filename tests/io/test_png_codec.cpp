@@ -1,0 +1,235 @@
+// detail::encodePng and detail::decodePng against independent codecs: OpenCV's reader and writer
+// and files written here through libpng's own writer (palettes, 1- to 4-bit samples,
+// interlacing, which OpenCV does not write), and the PNG specification's layout, with CRC-32s
+// recomputed bit by bit here.
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cstdio>
+#include <cstring>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <string>
+
+#include "unilips/io/png_codec.hpp"
+
+namespace unilips::io {
+namespace {
+
+using detail::decodePng;
+using detail::PngPixels;
+
+uint32_t bigEndian32(const uint8_t* p) {
+  return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | p[3];
+}
+
+// CRC-32 of ISO 3309 / ITU-T V.42 (PNG's), one bit at a time.
+uint32_t crc32Reference(const uint8_t* p, std::size_t n) {
+  uint32_t c = 0xffffffffu;
+  for (std::size_t i = 0; i < n; ++i) {
+    c ^= p[i];
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+  }
+  return c ^ 0xffffffffu;
+}
+
+cv::Mat cvDecode(const std::vector<uint8_t>& png, int flags) {
+  const cv::Mat buffer(1, static_cast<int>(png.size()), CV_8UC1, const_cast<uint8_t*>(png.data()));
+  return cv::imdecode(buffer, flags);
+}
+
+bool same(const cv::Mat& a, const cv::Mat& b) {
+  return a.type() == b.type() && a.size() == b.size() &&
+         cv::countNonZero(a.reshape(1) != b.reshape(1)) == 0;
+}
+
+cv::Mat randomImage(int rows, int cols, int type, unsigned seed) {
+  cv::Mat m(rows, cols, type);
+  cv::theRNG().state = seed;
+  cv::randu(m, 0, (CV_MAT_DEPTH(type) == CV_16U ? 65536 : 256));
+  return m;
+}
+
+// A PNG written by libpng: rows of packed samples as the format stores them (big-endian,
+// high bits first), optionally a palette with transparency and Adam7 interlacing.
+std::vector<uint8_t> libpngFile(int width, int height, int depth, int colour,
+                                const std::vector<std::vector<uint8_t>>& rows, bool interlaced,
+                                const std::vector<png_color>& palette = {},
+                                const std::vector<uint8_t>& alphas = {}) {
+  char* data = nullptr;
+  std::size_t size = 0;
+  FILE* f = open_memstream(&data, &size);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_init_io(png, f);
+  png_set_IHDR(png, info, width, height, depth, colour,
+               interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  if (!palette.empty()) png_set_PLTE(png, info, palette.data(), static_cast<int>(palette.size()));
+  if (!alphas.empty())
+    png_set_tRNS(png, info, alphas.data(), static_cast<int>(alphas.size()), nullptr);
+  png_write_info(png, info);
+  std::vector<png_bytep> pointers;
+  for (const auto& r : rows) pointers.push_back(const_cast<png_bytep>(r.data()));
+  png_write_image(png, pointers.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(f);
+  std::vector<uint8_t> out(data, data + size);
+  std::free(data);
+  return out;
+}
+
+// Rows of `depth`-bit samples packed high bits first, sample (y, x) = value(y, x).
+template <typename F>
+std::vector<std::vector<uint8_t>> packedRows(int width, int height, int depth, F value) {
+  std::vector<std::vector<uint8_t>> rows(height, std::vector<uint8_t>((width * depth + 7) / 8));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const int bit = x * depth;
+      rows[y][bit / 8] |= static_cast<uint8_t>(value(y, x) << (8 - depth - bit % 8));
+    }
+  return rows;
+}
+
+TEST(PngEncode, DecodesToTheSameSamplesWithAValidLayout) {
+  // An odd width, the extreme samples and both bytes of each, and a view into a larger image
+  // (rows not contiguous).
+  cv::Mat big = randomImage(41, 80, CV_16UC1, 7);
+  cv::Mat image = big(cv::Rect(3, 2, 37, 33));
+  image.at<uint16_t>(0, 0) = 0;
+  image.at<uint16_t>(0, 1) = 65535;
+  image.at<uint16_t>(0, 2) = 255;
+  image.at<uint16_t>(0, 3) = 256;
+  image.row(5).setTo(0);  // a run for the compressor
+  const std::vector<uint8_t> png = detail::encodePng(image);
+  EXPECT_TRUE(same(cvDecode(png, cv::IMREAD_UNCHANGED), image));
+
+  const uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(std::memcmp(png.data(), signature, 8), 0);
+  std::vector<std::string> types;
+  std::size_t at = 8;
+  while (at + 12 <= png.size()) {
+    const uint32_t n = bigEndian32(&png[at]);
+    ASSERT_LE(at + 12 + n, png.size());
+    types.emplace_back(reinterpret_cast<const char*>(&png[at + 4]), 4);
+    EXPECT_EQ(bigEndian32(&png[at + 8 + n]), crc32Reference(&png[at + 4], 4 + n)) << types.back();
+    if (types.back() == "IHDR") {
+      ASSERT_EQ(n, 13u);
+      EXPECT_EQ(bigEndian32(&png[at + 8]), 37u);   // width
+      EXPECT_EQ(bigEndian32(&png[at + 12]), 33u);  // height
+      EXPECT_EQ(png[at + 16], 16);                 // bit depth
+      EXPECT_EQ(png[at + 17], 0);                  // greyscale
+    }
+    at += 12 + n;
+  }
+  EXPECT_EQ(at, png.size());
+  EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
+  EXPECT_EQ(detail::describePng(png.data(), png.size()), "16-bit greyscale");
+  EXPECT_TRUE(detail::isGrey16(png.data(), png.size()));
+}
+
+TEST(PngEncode, GreyAndColourImagesAsOpenCvReadsThem) {
+  const cv::Mat grey = randomImage(19, 23, CV_8UC1, 3);
+  const cv::Mat bgr = randomImage(17, 29, CV_8UC3, 4);
+  const std::vector<uint8_t> g = detail::encodePng(grey), c = detail::encodePng(bgr);
+  EXPECT_TRUE(same(cvDecode(g, cv::IMREAD_UNCHANGED), grey));
+  EXPECT_TRUE(same(cvDecode(c, cv::IMREAD_UNCHANGED), bgr));  // channels in BGR order again
+  EXPECT_EQ(detail::describePng(g.data(), g.size()), "8-bit greyscale");
+  EXPECT_EQ(detail::describePng(c.data(), c.size()), "8-bit RGB");
+  EXPECT_FALSE(detail::isGrey16(c.data(), c.size()));
+}
+
+TEST(PngEncode, RejectsOtherImages) {
+  EXPECT_THROW(detail::encodePng(cv::Mat()), std::invalid_argument);
+  EXPECT_THROW(detail::encodePng(cv::Mat(4, 4, CV_32FC1, cv::Scalar(1))), std::invalid_argument);
+  EXPECT_THROW(detail::encodePng(cv::Mat(4, 4, CV_16UC3, cv::Scalar(1, 2, 3))),
+               std::invalid_argument);
+}
+
+// Files OpenCV writes (every type its PNG writer takes), read as OpenCV reads them.
+TEST(PngDecode, OpenCvFilesAsOpenCvReadsThem) {
+  for (const int type : {CV_8UC1, CV_16UC1, CV_8UC3, CV_16UC3, CV_8UC4, CV_16UC4}) {
+    const cv::Mat image = randomImage(21, 34, type, 11 + type);
+    std::vector<uint8_t> png;
+    ASSERT_TRUE(cv::imencode(".png", image, png));
+    const cv::Mat colour = decodePng(png.data(), png.size(), PngPixels::bgr8);
+    EXPECT_TRUE(same(colour, cvDecode(png, cv::IMREAD_COLOR))) << "type " << type;
+    if (CV_MAT_CN(type) == 1) {
+      EXPECT_TRUE(same(decodePng(png.data(), png.size(), PngPixels::samples), image));
+    } else {
+      EXPECT_THROW(decodePng(png.data(), png.size(), PngPixels::samples), std::runtime_error);
+    }
+  }
+}
+
+TEST(PngDecode, LowBitDepthsKeepTheirValuesAsSamples) {
+  for (const int depth : {1, 2, 4}) {
+    for (const bool interlaced : {false, true}) {
+      const int w = 13, h = 9, top = (1 << depth) - 1;
+      const auto value = [&](int y, int x) { return (3 * x + 5 * y) % (top + 1); };
+      const std::vector<uint8_t> png =
+          libpngFile(w, h, depth, PNG_COLOR_TYPE_GRAY, packedRows(w, h, depth, value), interlaced);
+      const cv::Mat samples = decodePng(png.data(), png.size(), PngPixels::samples);
+      ASSERT_EQ(samples.type(), CV_8UC1);
+      ASSERT_EQ(samples.size(), cv::Size(w, h));
+      int wrong = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) wrong += samples.at<uint8_t>(y, x) != value(y, x);
+      EXPECT_EQ(wrong, 0) << depth << "-bit, interlaced " << interlaced;
+      // As a picture, the grey is scaled to 0..255 in all three channels.
+      const cv::Mat colour = decodePng(png.data(), png.size(), PngPixels::bgr8);
+      EXPECT_TRUE(same(colour, cvDecode(png, cv::IMREAD_COLOR)));
+      EXPECT_EQ(colour.at<cv::Vec3b>(0, 1)[0], value(0, 1) * 255 / top);
+    }
+  }
+}
+
+TEST(PngDecode, PaletteWithTransparencyAndInterlacedColour) {
+  const std::vector<png_color> palette = {{10, 20, 30}, {200, 100, 0}, {0, 255, 7}, {1, 2, 3}};
+  const int w = 11, h = 7;
+  const auto index = [](int y, int x) { return (x + 2 * y) % 4; };
+  const std::vector<uint8_t> pal = libpngFile(w, h, 4, PNG_COLOR_TYPE_PALETTE,
+                                              packedRows(w, h, 4, index), false, palette, {0, 128});
+  const cv::Mat colour = decodePng(pal.data(), pal.size(), PngPixels::bgr8);
+  EXPECT_TRUE(same(colour, cvDecode(pal, cv::IMREAD_COLOR)));
+  const png_color& p = palette[index(3, 5)];
+  EXPECT_EQ(colour.at<cv::Vec3b>(3, 5), cv::Vec3b(p.blue, p.green, p.red));
+  EXPECT_THROW(decodePng(pal.data(), pal.size(), PngPixels::samples), std::runtime_error);
+
+  std::vector<std::vector<uint8_t>> rgb(h, std::vector<uint8_t>(3 * w));
+  for (int y = 0; y < h; ++y)
+    for (int k = 0; k < 3 * w; ++k) rgb[y][k] = static_cast<uint8_t>(17 * y + 5 * k);
+  const std::vector<uint8_t> adam7 = libpngFile(w, h, 8, PNG_COLOR_TYPE_RGB, rgb, true);
+  const cv::Mat c = decodePng(adam7.data(), adam7.size(), PngPixels::bgr8);
+  EXPECT_TRUE(same(c, cvDecode(adam7, cv::IMREAD_COLOR)));
+  EXPECT_EQ(c.at<cv::Vec3b>(4, 2), cv::Vec3b(rgb[4][8], rgb[4][7], rgb[4][6]));
+}
+
+TEST(PngDecode, BrokenFilesThrowSayingWhy) {
+  const std::vector<uint8_t> png = detail::encodePng(randomImage(30, 40, CV_16UC1, 5));
+  const auto message = [](const std::vector<uint8_t>& bytes, PngPixels pixels) {
+    try {
+      decodePng(bytes.data(), bytes.size(), pixels);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::vector<uint8_t> junk = {'n', 'o', 't', ' ', 'a', ' ', 'p', 'n', 'g'};
+  EXPECT_NE(message(junk, PngPixels::bgr8).find("not a PNG file"), std::string::npos);
+  EXPECT_NE(message({}, PngPixels::samples).find("not a PNG file"), std::string::npos);
+  const std::vector<uint8_t> cut(png.begin(), png.begin() + static_cast<long>(png.size() / 2));
+  EXPECT_NE(message(cut, PngPixels::samples).find("cannot decode"), std::string::npos);
+  std::vector<uint8_t> bad_crc = png;
+  bad_crc[8 + 8 + 13] ^= 1;  // the IHDR chunk's CRC
+  EXPECT_NE(message(bad_crc, PngPixels::samples).find("cannot decode"), std::string::npos);
+  std::vector<uint8_t> rgb;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat(3, 3, CV_8UC3, cv::Scalar(1, 2, 3)), rgb));
+  EXPECT_NE(message(rgb, PngPixels::samples).find("RGB PNG"), std::string::npos);
+  EXPECT_EQ(detail::describePng(junk.data(), junk.size()), "");
+}
+
+}  // namespace
+}  // namespace unilips::io

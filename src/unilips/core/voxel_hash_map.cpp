@@ -132,6 +132,10 @@ std::span<const Eigen::Vector3f> VoxelHashMap::pointsIn(const Voxel& v) const {
   }
 }
 
+void VoxelHashMap::prefetch(const Eigen::Vector3f& q) const {
+  __builtin_prefetch(&slots_[home(voxelOf(q))]);
+}
+
 bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
                            double& distance_m) const {
   const Voxel c = voxelOf(q);
@@ -140,27 +144,35 @@ bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
   // best so far when the gap from q to that voxel is smaller, so most of the 26 are skipped.
   const Eigen::Vector3f local = q - c.cast<float>() * size;
   float best = std::numeric_limits<float>::max();
-  auto visit = [&](const Voxel& offset) {
-    float gap = 0;
-    for (int k = 0; k < 3; ++k) {
-      const float g = offset[k] < 0 ? local[k] : (offset[k] > 0 ? size - local[k] : 0.f);
-      gap += g * g;
-    }
-    if (gap >= best) return;
-    for (const auto& p : pointsIn(c + offset)) {
-      const float d = (p - q).squaredNorm();
-      if (d < best) {
-        best = d;
-        out = p;
+  const Eigen::Vector3f* best_point = nullptr;
+  auto visit = [&](int dx, int dy, int dz) {
+    const auto gap = [&](int o, int k) {
+      return o < 0 ? local[k] : (o > 0 ? size - local[k] : 0.f);
+    };
+    const float gx = gap(dx, 0), gy = gap(dy, 1), gz = gap(dz, 2);
+    if (gx * gx + gy * gy + gz * gz >= best) return;
+    const Voxel v(c.x() + dx, c.y() + dy, c.z() + dz);
+    for (std::size_t h = home(v);; h = (h + 1) & mask_) {  // pointsIn, inline
+      const Slot& s = slots_[h];
+      if (s.points.empty()) return;
+      if (s.key != v) continue;
+      for (const Eigen::Vector3f& p : s.points) {
+        const float d = (p - q).squaredNorm();
+        if (d < best) {
+          best = d;
+          best_point = &p;
+        }
       }
+      return;
     }
   };
-  visit(Voxel(0, 0, 0));
+  visit(0, 0, 0);
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz)
-        if (dx != 0 || dy != 0 || dz != 0) visit(Voxel(dx, dy, dz));
-  if (best == std::numeric_limits<float>::max()) return false;
+        if (dx != 0 || dy != 0 || dz != 0) visit(dx, dy, dz);
+  if (!best_point) return false;
+  out = *best_point;
   distance_m = std::sqrt(best);
   return true;
 }

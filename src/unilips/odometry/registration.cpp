@@ -35,7 +35,10 @@ NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core
   return tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, source.size(), 1024), NormalEquations{},
       [&](const tbb::blocked_range<std::size_t>& r, NormalEquations acc) {
+        constexpr std::size_t kAhead = 8;  // the slot look-ups miss the cache: overlap them
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          if (i + kAhead < r.end())
+            map.prefetch((T * source[i + kAhead].cast<double>()).cast<float>());
           const Eigen::Vector3d p = T * source[i].cast<double>();
           Eigen::Vector3f q;
           double d = 0;

@@ -4,7 +4,7 @@
 // leaves hundreds of MB in its arenas (about 300 MB after the static map of a 1000-frame drive,
 // its tile tables freed piece by piece), and the next step's peak would stack on that garbage.
 // Less is kept for reuse: every page handed back costs a page fault when it is used again
-// (about 15 us each on a virtual machine; trimming 50-120 MB at each of the nine points of a
+// (about 15 us each on a virtual machine; trimming 29-121 MB at each of the 13 calls of a
 // 100-frame run cost 45 k faults, a tenth of its wall time, and lowered no peak).
 #include <malloc.h>
 

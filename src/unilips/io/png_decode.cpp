@@ -1,6 +1,7 @@
 // decodePng through libpng's sequential reader. libpng reports errors by longjmp back to the
-// setjmp in readImage, whose frame and the libpng frames below it hold no C++ object that the
-// jump would skip: the image and the message live in the caller's frame.
+// setjmp in readImage: the frames it unwinds (libpng's and our read callbacks) hold no C++
+// object, and the objects of readImage's own frame (the libpng structures' guard) were made
+// before the setjmp; the image and the message live in the caller's frame.
 #include <png.h>
 
 #include <csetjmp>
@@ -53,20 +54,31 @@ const char* colourName(int colour_type) {
   }
 }
 
+// libpng's read and info structures, destroyed when the reading ends, by return, longjmp or
+// exception (made before the setjmp, so the jump skips no destructor).
+struct ReadStructs {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  ~ReadStructs() {
+    if (png) png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+  }
+};
+
 // Reads the whole image into `image`; false with r.message set on an error. Only plain data
 // lives in this frame between the setjmp and the end of the reading.
 bool readImage(Reader& r, PngPixels pixels, cv::Mat& image) {
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, onError, onWarning);
-  if (!png) {
+  ReadStructs s;
+  s.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, onError, onWarning);
+  if (s.png) s.info = png_create_info_struct(s.png);
+  if (!s.png || !s.info) {
     std::snprintf(r.message, sizeof r.message, "out of memory");
     return false;
   }
-  png_infop info = png_create_info_struct(png);
+  png_structp png = s.png;
+  png_infop info = s.info;
   png_bytep* volatile rows = nullptr;
-  if (!info || setjmp(png_jmpbuf(png))) {
-    if (!info) std::snprintf(r.message, sizeof r.message, "out of memory");
+  if (setjmp(png_jmpbuf(png))) {
     delete[] rows;
-    png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
     return false;
   }
   png_set_read_fn(png, &r, readBytes);
@@ -76,7 +88,6 @@ bool readImage(Reader& r, PngPixels pixels, cv::Mat& image) {
     if (colour != PNG_COLOR_TYPE_GRAY) {
       std::snprintf(r.message, sizeof r.message, "a %s PNG, not a single-channel greyscale image",
                     colourName(colour));
-      png_destroy_read_struct(&png, &info, nullptr);
       return false;
     }
     if (depth < 8) png_set_packing(png);  // one byte per sample, the value kept
@@ -105,7 +116,6 @@ bool readImage(Reader& r, PngPixels pixels, cv::Mat& image) {
   png_read_image(png, rows);
   png_read_end(png, nullptr);
   delete[] rows;
-  png_destroy_read_struct(&png, &info, nullptr);
   return true;
 }
 

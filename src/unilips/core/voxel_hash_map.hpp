@@ -44,9 +44,9 @@ class VoxelHashMap {
   // The points of voxel v, in insertion order; empty when v holds none.
   std::span<const Eigen::Vector3f> pointsIn(const Voxel& v) const;
   // Nearest stored point within the 27 voxels around q; returns false when none.
-  // prefetch(q): a hint that nearest(q) comes soon (its voxel's table slot is fetched).
-  void prefetch(const Eigen::Vector3f& q) const;
   bool nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out, double& distance_m) const;
+  // A hint that nearest(q) comes soon: the table slot of q's voxel is fetched into the cache.
+  void prefetch(const Eigen::Vector3f& q) const;
   double voxelSize() const { return voxel_size_m_; }
 
  private:

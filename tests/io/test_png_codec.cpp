@@ -17,6 +17,7 @@ namespace unilips::io {
 namespace {
 
 using detail::decodePng;
+using detail::decodePngDirect;
 using detail::PngPixels;
 
 uint32_t bigEndian32(const uint8_t* p) {
@@ -55,7 +56,7 @@ cv::Mat randomImage(int rows, int cols, int type, unsigned seed) {
 std::vector<uint8_t> libpngFile(int width, int height, int depth, int colour,
                                 const std::vector<std::vector<uint8_t>>& rows, bool interlaced,
                                 const std::vector<png_color>& palette = {},
-                                const std::vector<uint8_t>& alphas = {}) {
+                                const std::vector<uint8_t>& alphas = {}, int filters = -1) {
   char* data = nullptr;
   std::size_t size = 0;
   FILE* f = open_memstream(&data, &size);
@@ -68,6 +69,7 @@ std::vector<uint8_t> libpngFile(int width, int height, int depth, int colour,
   if (!palette.empty()) png_set_PLTE(png, info, palette.data(), static_cast<int>(palette.size()));
   if (!alphas.empty())
     png_set_tRNS(png, info, alphas.data(), static_cast<int>(alphas.size()), nullptr);
+  if (filters >= 0) png_set_filter(png, PNG_FILTER_TYPE_BASE, filters);
   png_write_info(png, info);
   std::vector<png_bytep> pointers;
   for (const auto& r : rows) pointers.push_back(const_cast<png_bytep>(r.data()));
@@ -205,6 +207,82 @@ TEST(PngDecode, PaletteWithTransparencyAndInterlacedColour) {
   const cv::Mat c = decodePng(adam7.data(), adam7.size(), PngPixels::bgr8);
   EXPECT_TRUE(same(c, cvDecode(adam7, cv::IMREAD_COLOR)));
   EXPECT_EQ(c.at<cv::Vec3b>(4, 2), cv::Vec3b(rgb[4][8], rgb[4][7], rgb[4][6]));
+}
+
+// The fast path (libdeflate) against libpng on the files it takes: every row filter, forced
+// one at a time and mixed, grey 8/16-bit, RGB and RGBA, widths down to one pixel.
+TEST(PngDecode, DirectDecodingEqualsLibpng) {
+  struct Kind {
+    int colour, depth, channels;
+  };
+  const Kind kinds[] = {{PNG_COLOR_TYPE_GRAY, 8, 1},
+                        {PNG_COLOR_TYPE_GRAY, 16, 1},
+                        {PNG_COLOR_TYPE_RGB, 8, 3},
+                        {PNG_COLOR_TYPE_RGB_ALPHA, 8, 4}};
+  const int filters[] = {PNG_FILTER_NONE, PNG_FILTER_SUB,   PNG_FILTER_UP,
+                         PNG_FILTER_AVG,  PNG_FILTER_PAETH, PNG_ALL_FILTERS};
+  std::mt19937 rng(3);
+  int files = 0;
+  for (const Kind& k : kinds)
+    for (const int f : filters)
+      for (const cv::Size size : {cv::Size(1, 1), cv::Size(1, 5), cv::Size(29, 13)}) {
+        // Smooth rows with noise (every filter has something to predict), then a few levels
+        // (ties between Paeth's predictors, which it must break as the specification says).
+        const int row_bytes = size.width * k.channels * k.depth / 8;
+        std::vector<std::vector<uint8_t>> rows(size.height, std::vector<uint8_t>(row_bytes));
+        for (int y = 0; y < size.height; ++y)
+          for (int i = 0; i < row_bytes; ++i)
+            rows[y][i] = static_cast<uint8_t>(y < size.height / 2
+                                                  ? 3 * i + 7 * y + static_cast<int>(rng() % 9)
+                                                  : 100 + static_cast<int>(rng() % 4));
+        const std::vector<uint8_t> png =
+            libpngFile(size.width, size.height, k.depth, k.colour, rows, false, {}, {}, f);
+        for (const PngPixels pixels : {PngPixels::samples, PngPixels::bgr8}) {
+          if (pixels == PngPixels::samples && k.channels != 1) continue;
+          cv::Mat direct;
+          ASSERT_TRUE(decodePngDirect(png.data(), png.size(), pixels, direct))
+              << "colour " << k.colour << " filter " << f;
+          EXPECT_TRUE(same(direct, detail::decodePngLibpng(png.data(), png.size(), pixels)))
+              << "colour " << k.colour << ", " << k.depth << "-bit, filter " << f << ", "
+              << size.width << " x " << size.height;
+          ++files;
+        }
+      }
+  EXPECT_EQ(files, 6 * 3 * (2 + 2 + 1 + 1));
+  // OpenCV's files and ours (their own filter choices) too.
+  for (const int type : {CV_8UC1, CV_16UC1, CV_8UC3, CV_8UC4}) {
+    const cv::Mat image = randomImage(23, 31, type, 40 + type);
+    std::vector<uint8_t> png;
+    ASSERT_TRUE(cv::imencode(".png", image, png));
+    cv::Mat direct;
+    ASSERT_TRUE(decodePngDirect(png.data(), png.size(), PngPixels::bgr8, direct));
+    EXPECT_TRUE(same(direct, detail::decodePngLibpng(png.data(), png.size(), PngPixels::bgr8)));
+  }
+}
+
+TEST(PngDecode, DirectDecodingLeavesTheRestToLibpng) {
+  cv::Mat image;
+  const std::vector<uint8_t> grey = detail::encodePng(randomImage(9, 11, CV_16UC1, 8));
+  std::vector<uint8_t> bad_idat = grey;
+  bad_idat[8 + 25 + 8] ^= 0x40;  // the first byte of the IDAT data: its CRC no longer holds
+  EXPECT_FALSE(decodePngDirect(bad_idat.data(), bad_idat.size(), PngPixels::samples, image));
+  EXPECT_THROW(decodePng(bad_idat.data(), bad_idat.size(), PngPixels::samples), std::runtime_error);
+  const std::vector<uint8_t> cut(grey.begin(), grey.end() - 12);  // no IEND
+  EXPECT_FALSE(decodePngDirect(cut.data(), cut.size(), PngPixels::samples, image));
+  std::vector<uint8_t> rgb16;
+  ASSERT_TRUE(cv::imencode(".png", randomImage(4, 5, CV_16UC3, 9), rgb16));
+  EXPECT_FALSE(decodePngDirect(rgb16.data(), rgb16.size(), PngPixels::bgr8, image));
+  const int w = 6, h = 4;
+  const auto value = [](int y, int x) { return (x + y) % 4; };
+  const std::vector<uint8_t> two_bit =
+      libpngFile(w, h, 2, PNG_COLOR_TYPE_GRAY, packedRows(w, h, 2, value), false);
+  const std::vector<uint8_t> adam7 =
+      libpngFile(w, h, 8, PNG_COLOR_TYPE_GRAY,
+                 std::vector<std::vector<uint8_t>>(h, std::vector<uint8_t>(w, 5)), true);
+  EXPECT_FALSE(decodePngDirect(two_bit.data(), two_bit.size(), PngPixels::samples, image));
+  EXPECT_FALSE(decodePngDirect(adam7.data(), adam7.size(), PngPixels::samples, image));
+  EXPECT_TRUE(image.empty());  // untouched by every refusal
+  EXPECT_EQ(decodePng(adam7.data(), adam7.size(), PngPixels::samples).at<uint8_t>(3, 5), 5);
 }
 
 TEST(PngDecode, BrokenFilesThrowSayingWhy) {

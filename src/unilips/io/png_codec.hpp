@@ -3,8 +3,9 @@
 // shared libraries (GDAL, poppler and 140 others) cost every start of the program about 0.17 s.
 //  - encodePng: greyscale (8 / 16 bit) and colour (8-bit) images encoded with libdeflate, about
 //    a third faster than OpenCV's encoder and a quarter smaller on dense depth maps;
-//  - decodePng: any PNG (ISO/IEC 15948: every colour type, bit depth and interlacing) through
-//    libpng, as sample values (labels, depths) or as an 8-bit BGR picture.
+//  - decodePng: any PNG (ISO/IEC 15948: every colour type, bit depth and interlacing), as sample
+//    values (labels, depths) or as an 8-bit BGR picture: the common files inflated by
+//    libdeflate, the others through libpng.
 #include <cstddef>
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -33,6 +34,14 @@ enum class PngPixels {
 // isGrey16.
 std::string describePng(const uint8_t* bytes, std::size_t size);
 bool isGrey16(const uint8_t* bytes, std::size_t size);
+
+// decodePng's fast path (png_inflate.cpp): files that are not interlaced and hold 8- or 16-bit
+// grey, or (bgr8) 8-bit RGB or RGBA, decoded without libpng into `image`. False, with `image`
+// untouched, for any other file and for any damage (decodePng then leaves it to libpng, which
+// names the problem).
+bool decodePngDirect(const uint8_t* bytes, std::size_t size, PngPixels pixels, cv::Mat& image);
+// decodePng through libpng alone (the reference the fast path is tested against).
+cv::Mat decodePngLibpng(const uint8_t* bytes, std::size_t size, PngPixels pixels);
 
 // Decodes the PNG file bytes[0, size). Throws std::runtime_error saying what is wrong: not a
 // PNG file, damaged or cut short, or (samples) a colour or palette file.

@@ -140,7 +140,7 @@ bool isGrey16(const uint8_t* bytes, std::size_t size) {
   return headerOf(bytes, size, depth, colour) && depth == 16 && colour == PNG_COLOR_TYPE_GRAY;
 }
 
-cv::Mat decodePng(const uint8_t* bytes, std::size_t size, PngPixels pixels) {
+cv::Mat decodePngLibpng(const uint8_t* bytes, std::size_t size, PngPixels pixels) {
   if (size < 8 || png_sig_cmp(bytes, 0, 8) != 0)
     throw std::runtime_error("not a PNG file (no PNG signature)");
   Reader r{bytes, size, 0, {}};
@@ -150,6 +150,12 @@ cv::Mat decodePng(const uint8_t* bytes, std::size_t size, PngPixels pixels) {
     throw std::runtime_error(std::string("cannot decode the PNG file: ") + r.message);
   }
   return image;
+}
+
+cv::Mat decodePng(const uint8_t* bytes, std::size_t size, PngPixels pixels) {
+  cv::Mat image;
+  if (decodePngDirect(bytes, size, pixels, image)) return image;
+  return decodePngLibpng(bytes, size, pixels);
 }
 
 }  // namespace unilips::io::detail

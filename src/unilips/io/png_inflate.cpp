@@ -114,8 +114,10 @@ bool decodePngDirect(const uint8_t* bytes, std::size_t size, PngPixels pixels, c
   const std::size_t row_bytes = bpp * width, stride = row_bytes + 1;
   // DEFLATE expands at most about 1032 to 1: a header promising more is left to libpng.
   if (stride * height > 1100 * idat.size() + 1024) return false;
+  libdeflate_decompressor* inflater = decompressor();
+  if (!inflater) return false;  // out of memory: libpng's turn
   raw.resize(stride * height);
-  if (libdeflate_zlib_decompress(decompressor(), idat.data(), idat.size(), raw.data(), raw.size(),
+  if (libdeflate_zlib_decompress(inflater, idat.data(), idat.size(), raw.data(), raw.size(),
                                  nullptr) != LIBDEFLATE_SUCCESS)
     return false;
   for (std::size_t y = 0; y < height; ++y)

@@ -281,7 +281,49 @@ TEST(PngDecode, DirectDecodingLeavesTheRestToLibpng) {
                  std::vector<std::vector<uint8_t>>(h, std::vector<uint8_t>(w, 5)), true);
   EXPECT_FALSE(decodePngDirect(two_bit.data(), two_bit.size(), PngPixels::samples, image));
   EXPECT_FALSE(decodePngDirect(adam7.data(), adam7.size(), PngPixels::samples, image));
+  // Image data that resumes after another chunk (libpng refuses it), and a chunk name that is
+  // not four letters.
+  std::vector<uint8_t> split(grey.begin(), grey.begin() + 8 + 25);  // signature, IHDR
+  const uint32_t idat_n = bigEndian32(&grey[33]);
+  const auto chunk = [&](const char* type, const uint8_t* data, uint32_t n) {
+    const uint8_t length[4] = {static_cast<uint8_t>(n >> 24), static_cast<uint8_t>(n >> 16),
+                               static_cast<uint8_t>(n >> 8), static_cast<uint8_t>(n)};
+    split.insert(split.end(), length, length + 4);
+    const std::size_t from = split.size();
+    split.insert(split.end(), type, type + 4);
+    split.insert(split.end(), data, data + n);
+    const uint32_t crc = crc32Reference(&split[from], 4 + n);
+    const uint8_t c[4] = {static_cast<uint8_t>(crc >> 24), static_cast<uint8_t>(crc >> 16),
+                          static_cast<uint8_t>(crc >> 8), static_cast<uint8_t>(crc)};
+    split.insert(split.end(), c, c + 4);
+  };
+  const uint8_t* stream = &grey[33 + 8];
+  const uint8_t text[] = {'k', 0, 'v'};
+  chunk("IDAT", stream, idat_n / 2);
+  chunk("tEXt", text, 3);
+  chunk("IDAT", stream + idat_n / 2, idat_n - idat_n / 2);
+  chunk("IEND", nullptr, 0);
+  EXPECT_FALSE(decodePngDirect(split.data(), split.size(), PngPixels::samples, image));
+  split.resize(8 + 25);
+  chunk("IDAT", stream, idat_n);
+  chunk("t#Xt", text, 3);
+  chunk("IEND", nullptr, 0);
+  EXPECT_FALSE(decodePngDirect(split.data(), split.size(), PngPixels::samples, image));
   EXPECT_TRUE(image.empty());  // untouched by every refusal
+  // A header that promises far more pixels than the file holds: refused before any allocation,
+  // with the library's error type.
+  std::vector<uint8_t> huge = grey;
+  huge[16 + 1] = 0x01, huge[20 + 1] = 0x01;  // 65,536 + 11 wide, 65,536 + 9 high
+  const uint32_t crc = crc32Reference(&huge[12], 17);
+  huge[29] = static_cast<uint8_t>(crc >> 24), huge[30] = static_cast<uint8_t>(crc >> 16);
+  huge[31] = static_cast<uint8_t>(crc >> 8), huge[32] = static_cast<uint8_t>(crc);
+  EXPECT_FALSE(decodePngDirect(huge.data(), huge.size(), PngPixels::samples, image));
+  try {
+    decodePng(huge.data(), huge.size(), PngPixels::samples);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("promises more pixels"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(decodePng(adam7.data(), adam7.size(), PngPixels::samples).at<uint8_t>(3, 5), 5);
 }
 

@@ -4,6 +4,7 @@
 // before the setjmp; the image and the message live in the caller's frame.
 #include <png.h>
 
+#include <bit>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -30,7 +31,7 @@ void readBytes(png_structp png, png_bytep out, png_size_t n) {
 }
 
 void onError(png_structp png, png_const_charp message) {
-  auto* r = static_cast<Reader*>(png_get_io_ptr(png));
+  auto* r = static_cast<Reader*>(png_get_error_ptr(png));
   std::snprintf(r->message, sizeof r->message, "%s", message);
   png_longjmp(png, 1);
 }
@@ -91,7 +92,8 @@ bool readImage(Reader& r, PngPixels pixels, cv::Mat& image) {
       return false;
     }
     if (depth < 8) png_set_packing(png);  // one byte per sample, the value kept
-    if (depth == 16) png_set_swap(png);   // little-endian words, as uint16_t
+    if (depth == 16 && std::endian::native == std::endian::little)
+      png_set_swap(png);  // the host's byte order, as uint16_t
   } else {
     if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
     if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
@@ -108,6 +110,10 @@ bool readImage(Reader& r, PngPixels pixels, cv::Mat& image) {
   const auto width = static_cast<int>(png_get_image_width(png, info));
   const auto height = static_cast<int>(png_get_image_height(png, info));
   const int type = pixels == PngPixels::bgr8 ? CV_8UC3 : depth == 16 ? CV_16UC1 : CV_8UC1;
+  // DEFLATE expands at most about 1032 to 1: a header promising more pixels than the file can
+  // hold is refused before the image is allocated.
+  if (static_cast<double>(png_get_rowbytes(png, info)) * height > 1100.0 * r.size + 1024)
+    png_error(png, "the header promises more pixels than the file can hold");
   image.create(height, width, type);
   if (png_get_rowbytes(png, info) != static_cast<png_size_t>(image.cols) * image.elemSize())
     png_error(png, "unexpected row size after conversion");

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <new>
 #include <vector>
 
 #include "unilips/io/png_codec.hpp"
@@ -28,6 +29,22 @@ libdeflate_decompressor* decompressor() {
       libdeflate_alloc_decompressor());
   return d.get();
 }
+
+bool isLetter(uint8_t c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+}
+
+// The buffers stay for the thread's next file unless they hold a very large image, whatever
+// way decodePngDirect returns.
+struct TrimOnExit {
+  std::vector<uint8_t>& a;
+  std::vector<uint8_t>& b;
+  ~TrimOnExit() {
+    constexpr std::size_t kKeep = std::size_t{32} << 20;
+    if (a.capacity() > kKeep) std::vector<uint8_t>().swap(a);
+    if (b.capacity() > kKeep) std::vector<uint8_t>().swap(b);
+  }
+};
 
 int paeth(int a, int b, int c) {
   const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
@@ -71,27 +88,36 @@ bool unfilter(uint8_t* row, const uint8_t* prior, std::size_t n, std::size_t bpp
 bool decodePngDirect(const uint8_t* bytes, std::size_t size, PngPixels pixels, cv::Mat& image) {
   static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (size < 8 + 25 || std::memcmp(bytes, kSignature, 8) != 0) return false;
-  // The chunks: IHDR first, every CRC right, IDATs gathered, IEND last; unknown critical chunks
-  // (and PLTE: palette files) go to libpng.
+  // The chunks: IHDR first, every CRC right, the IDATs consecutive, IEND last; unknown critical
+  // chunks (and PLTE: palette files), names that are not four letters and ancillary chunks over
+  // libpng's 8 MB limit go to libpng, as do images wider or taller than its 10^6 pixels.
   std::size_t at = 8;
   uint32_t width = 0, height = 0;
   int depth = 0, colour = -1;
   thread_local std::vector<uint8_t> idat, raw;  // reused by the thread's next file
+  const TrimOnExit trim{idat, raw};
   idat.clear();
-  bool ended = false;
+  bool ended = false, in_idat = false, idat_done = false;
   while (!ended) {
     if (size - at < 12) return false;
     const uint32_t n = bigEndian32(bytes + at);
     if (n > size - at - 12) return false;
     const uint8_t* type = bytes + at + 4;
     const uint8_t* data = type + 4;
+    if (!isLetter(type[0]) || !isLetter(type[1]) || !isLetter(type[2]) || !isLetter(type[3]))
+      return false;
+    const bool is_idat = std::memcmp(type, "IDAT", 4) == 0;
+    if (is_idat && idat_done) return false;  // image data resumed after another chunk
+    if (in_idat && !is_idat) idat_done = true;
+    in_idat = is_idat;
+    if (!is_idat && n > 8000000) return false;
     if (libdeflate_crc32(0, type, 4 + n) != bigEndian32(data + n)) return false;
     if (std::memcmp(type, "IHDR", 4) == 0) {
       if (at != 8 || n != 13) return false;
       width = bigEndian32(data), height = bigEndian32(data + 4);
       depth = data[8], colour = data[9];
       if (data[10] != 0 || data[11] != 0 || data[12] != 0) return false;  // interlaced ...
-    } else if (std::memcmp(type, "IDAT", 4) == 0) {
+    } else if (is_idat) {
       idat.insert(idat.end(), data, data + n);
     } else if (std::memcmp(type, "IEND", 4) == 0) {
       ended = true;
@@ -109,14 +135,18 @@ bool decodePngDirect(const uint8_t* bytes, std::size_t size, PngPixels pixels, c
     channels = 4;
   else
     return false;
-  if (width == 0 || height == 0 || width > (1u << 24) || height > (1u << 24)) return false;
+  if (width == 0 || height == 0 || width > 1000000 || height > 1000000) return false;
   const std::size_t bpp = channels * static_cast<std::size_t>(depth / 8);
   const std::size_t row_bytes = bpp * width, stride = row_bytes + 1;
   // DEFLATE expands at most about 1032 to 1: a header promising more is left to libpng.
   if (stride * height > 1100 * idat.size() + 1024) return false;
   libdeflate_decompressor* inflater = decompressor();
   if (!inflater) return false;  // out of memory: libpng's turn
-  raw.resize(stride * height);
+  try {
+    raw.resize(stride * height);
+  } catch (const std::bad_alloc&) {
+    return false;  // libpng's turn, which reports it
+  }
   if (libdeflate_zlib_decompress(inflater, idat.data(), idat.size(), raw.data(), raw.size(),
                                  nullptr) != LIBDEFLATE_SUCCESS)
     return false;
@@ -152,9 +182,6 @@ bool decodePngDirect(const uint8_t* bytes, std::size_t size, PngPixels pixels, c
       }
     }
   }
-  // The buffers stay for the next file unless they hold a very large image.
-  if (raw.capacity() > (std::size_t{32} << 20)) std::vector<uint8_t>().swap(raw);
-  if (idat.capacity() > (std::size_t{32} << 20)) std::vector<uint8_t>().swap(idat);
   return true;
 }
 

@@ -59,10 +59,14 @@ TEST(SensorLanes, EqualsTheEigenExpressionsToTheBit) {
     // Lengths around the staging chunk, and the whole set.
     for (const std::size_t n : {std::size_t{0}, std::size_t{1}, kSensorChunk - 1, kSensorChunk,
                                 kSensorChunk + 1, 3 * kSensorChunk + 7, p.size()}) {
+      std::vector<float> x, y, z;  // the points by axis, as the map tiles keep them
+      for (std::size_t k = 0; k < n; ++k)
+        x.push_back(p[k].x()), y.push_back(p[k].y()), z.push_back(p[k].z());
       std::vector<float> qx(n + 1, -7.f), qy(n + 1), qz(n + 1), range(n + 1);
       std::vector<uint32_t> offset(n + 1);
-      const std::size_t taken = toSensor(frame, p.data(), n, r2, whole, qx.data(), qy.data(),
-                                         qz.data(), range.data(), offset.data());
+      const std::size_t taken =
+          toSensor(frame, x.data(), y.data(), z.data(), n, r2, whole, qx.data(), qy.data(),
+                   qz.data(), range.data(), offset.data());
       std::size_t want = 0;
       while (want < ref.offset.size() && ref.offset[want] < n) ++want;
       ASSERT_EQ(taken, want) << "n " << n << " whole " << whole;
@@ -75,22 +79,6 @@ TEST(SensorLanes, EqualsTheEigenExpressionsToTheBit) {
       }
       if (whole) {
         EXPECT_EQ(qx[n], -7.f);  // nothing written past n
-      }
-      // The same from the points given by axis.
-      std::vector<float> x, y, z;
-      for (std::size_t k = 0; k < n; ++k)
-        x.push_back(p[k].x()), y.push_back(p[k].y()), z.push_back(p[k].z());
-      std::vector<float> ax(n + 1), ay(n + 1), az(n + 1), arange(n + 1);
-      std::vector<uint32_t> aoffset(n + 1);
-      ASSERT_EQ(toSensor(frame, x.data(), y.data(), z.data(), n, r2, whole, ax.data(), ay.data(),
-                         az.data(), arange.data(), aoffset.data()),
-                taken);
-      for (std::size_t i = 0; i < taken; ++i) {
-        ASSERT_EQ(aoffset[i], offset[i]) << i;
-        ASSERT_EQ(ax[i], qx[i]) << i;
-        ASSERT_EQ(ay[i], qy[i]) << i;
-        ASSERT_EQ(az[i], qz[i]) << i;
-        ASSERT_EQ(arange[i], range[i]) << i;
       }
     }
     if (!whole) {

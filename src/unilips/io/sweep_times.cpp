@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "unilips/core/atan_lanes.hpp"
+#include "unilips/core/axis_chunks.hpp"
 #include "unilips/core/simd_clones.hpp"
 #include "unilips/io/sequence.hpp"
 
@@ -29,16 +30,11 @@ void sweepPointTimes(core::PointCloud& cloud, double duration_s) {
   const float d = static_cast<float>(std::max(0.0, duration_s));
   const float scale = d / (2.0f * kPi);
   cloud.time_s.resize(cloud.size());
-  constexpr std::size_t kChunk = 256;  // coordinates staged per axis, on the stack
-  alignas(32) float x[kChunk], y[kChunk];
-  for (std::size_t begin = 0; begin < cloud.size(); begin += kChunk) {
-    const std::size_t m = std::min(kChunk, cloud.size() - begin);
-    for (std::size_t k = 0; k < m; ++k) {
-      x[k] = cloud.xyz[begin + k].x();
-      y[k] = cloud.xyz[begin + k].y();
-    }
-    timeLanes(x, y, m, scale, d, cloud.time_s.data() + begin);
-  }
+  core::forAxisChunks(
+      cloud.xyz.data(), cloud.size(),
+      [&](std::size_t begin, std::size_t m, const float* x, const float* y, const float*) {
+        timeLanes(x, y, m, scale, d, cloud.time_s.data() + begin);
+      });
 }
 
 }  // namespace unilips::io

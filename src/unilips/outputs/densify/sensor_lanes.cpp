@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "unilips/core/axis_chunks.hpp"
 #include "unilips/core/simd_clones.hpp"
 
 namespace unilips::densify::detail {
@@ -70,20 +69,6 @@ std::size_t toSensor(const SensorFrame& frame, const float* x, const float* y, c
     }
     taken += o;
   }
-  return taken;
-}
-
-std::size_t toSensor(const SensorFrame& frame, const Eigen::Vector3f* p, std::size_t n, double r2,
-                     bool whole, float* qx, float* qy, float* qz, float* range_m,
-                     uint32_t* offset) {
-  std::size_t taken = 0;
-  core::forAxisChunks<kSensorChunk>(
-      p, n, [&](std::size_t begin, std::size_t m, const float* x, const float* y, const float* z) {
-        const std::size_t got = toSensor(frame, x, y, z, m, r2, whole, qx + taken, qy + taken,
-                                         qz + taken, range_m + taken, offset + taken);
-        for (std::size_t k = 0; k < got; ++k) offset[taken + k] += static_cast<uint32_t>(begin);
-        taken += got;
-      });
   return taken;
 }
 

@@ -15,14 +15,11 @@ struct SensorFrame {
   double t[3];  // sensor position in the world, m
 };
 
-// The sensor-frame points of the world points p[0, n), those with |d|^2 <= r2 only unless
-// `whole` (every one taken), packed in order into qx, qy, qz, with their ranges |q| (float, as
-// Eigen's norm()) in range_m and their offsets in p in offset. Each output array holds at least
-// n values. Returns how many were taken.
-std::size_t toSensor(const SensorFrame& frame, const Eigen::Vector3f* p, std::size_t n, double r2,
-                     bool whole, float* qx, float* qy, float* qz, float* range_m, uint32_t* offset);
-
-// The same for points given by axis (x[k], y[k], z[k]), with no staging copy.
+// The sensor-frame points of the world points (x[k], y[k], z[k]), k in [0, n) (given by axis,
+// as StaticMapTiles keeps them), those with |d|^2 <= r2 only unless `whole` (every one taken),
+// packed in order into qx, qy, qz, with their ranges |q| (float, as Eigen's norm()) in range_m
+// and their offsets k in offset. Each output array holds at least n values. Returns how many
+// were taken.
 std::size_t toSensor(const SensorFrame& frame, const float* x, const float* y, const float* z,
                      std::size_t n, double r2, bool whole, float* qx, float* qy, float* qz,
                      float* range_m, uint32_t* offset);

@@ -139,6 +139,7 @@ densify:                  # dense scans and depth maps (§3.4; src/unilips/outpu
   enabled: true
   write_scans: true       # dense/velodyne/<frame>.bin: ~12 MB per hdl64 frame
   tracked_objects: true   # re-introduce each tracked object's accumulated points at its box pose
+  object_voxel_m: 0.03    # ours: ... one per 3 cm cube of the box frame (0 = every point)
   cull_per_camera: false  # ours: depth maps cull again about each camera centre (measured worse)
   depth_window_half_px: 2 # ours: and over a sliding 5x5 window in the image (0 = off)
   depth_edge_half_px: 2   # ours: clear pixels within 2 px of a much farther one (0 = off)

@@ -84,6 +84,7 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
       {{"enabled", [&](const YAML::Node& n) { d.enabled = n.as<bool>(); }},
        {"write_scans", [&](const YAML::Node& n) { d.write_scans = n.as<bool>(); }},
        {"tracked_objects", [&](const YAML::Node& n) { d.tracked_objects = n.as<bool>(); }},
+       {"object_voxel_m", [&](const YAML::Node& n) { d.object_voxel_m = n.as<double>(); }},
        {"cull_per_camera", [&](const YAML::Node& n) { d.cull_per_camera = n.as<bool>(); }},
        {"depth_window_half_px", [&](const YAML::Node& n) { d.depth_window_half_px = n.as<int>(); }},
        {"depth_edge_half_px", [&](const YAML::Node& n) { d.depth_edge_half_px = n.as<int>(); }},
@@ -120,9 +121,11 @@ void applyOutputSections(const std::filesystem::path& file, const YAML::Node& ro
   if (!(d.frame.max_range_m > 0) || d.depth_window_half_px < 0 || d.depth_edge_half_px < 0 ||
       bad_bin(cu.azimuth_bin_deg) || bad_bin(cu.elevation_bin_deg) || cu.alpha < 0 ||
       cu.base_m < 0 || cu.fixed_threshold_m < 0 || bad_bin(st.azimuth_bin_deg) ||
-      bad_bin(st.elevation_bin_deg) || !(st.base_m >= 0) || !(st.alpha >= 0))
+      bad_bin(st.elevation_bin_deg) || !(st.base_m >= 0) || !(st.alpha >= 0) ||
+      !(d.object_voxel_m >= 0 && d.object_voxel_m <= 10))
     throw io::InputError(file,
-                         "densify: range > 0, bins in (0, 360] deg, windows and thresholds >= 0");
+                         "densify: range > 0, bins in (0, 360] deg, windows and thresholds >= 0, "
+                         "object_voxel_m in [0, 10] m");
 }
 
 }  // namespace

@@ -111,6 +111,16 @@ TEST(VoxelDownsample, FirstPointPerVoxelInInputOrder) {
   }
   EXPECT_EQ(voxelDownsample(pts, 0.5), expected);
   EXPECT_TRUE(voxelDownsample({}, 0.5).empty());
+  // firstInVoxel names the same points by index, increasing.
+  const std::vector<std::size_t> first = firstInVoxel(pts, 0.5);
+  ASSERT_EQ(first.size(), expected.size());
+  for (std::size_t j = 0; j < first.size(); ++j) {
+    if (j > 0) {
+      EXPECT_LT(first[j - 1], first[j]);
+    }
+    EXPECT_EQ(pts[first[j]], expected[j]);
+  }
+  EXPECT_TRUE(firstInVoxel({}, 0.5).empty());
 }
 
 // Big arrays on the huge-page allocator hold their values, small ones too, and grow like any

@@ -208,8 +208,11 @@ void releasePagesNow(void* p, std::size_t bytes) {
   if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
 }
 
-std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
-                                             double voxel_m) {
+namespace {
+
+// f(k) for each point k that is the first met in its voxel of size voxel_m, in input order.
+template <class F>
+void forFirstInVoxel(const std::vector<Eigen::Vector3f>& points, double voxel_m, const F& f) {
   // A flat set of the voxels met so far (linear probing, at most half full). Sized for a
   // quarter of the points being new voxels and grown when more are; std::unordered_map with
   // reserve(points.size()) cleared and chased a node per point.
@@ -220,29 +223,43 @@ std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>&
   std::size_t cap = kInitialSlots;
   while (cap < points.size() / 2) cap *= 2;
   std::vector<Key> set(cap, Key{Voxel::Zero(), false});
-  std::size_t mask = cap - 1;
-  std::vector<Eigen::Vector3f> out;
-  out.reserve(points.size() / 4);
+  std::size_t mask = cap - 1, taken = 0;
   const VoxelHashMap grid(voxel_m);
-  for (const auto& p : points) {
-    if (2 * (out.size() + 1) > set.size()) {
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (2 * (taken + 1) > set.size()) {
       std::vector<Key> old(2 * set.size(), Key{Voxel::Zero(), false});
       old.swap(set);
       mask = set.size() - 1;
-      for (const Key& k : old) {
-        if (!k.used) continue;
-        std::size_t h = voxelHash(k.v) & mask;
+      for (const Key& key : old) {
+        if (!key.used) continue;
+        std::size_t h = voxelHash(key.v) & mask;
         while (set[h].used) h = (h + 1) & mask;
-        set[h] = k;
+        set[h] = key;
       }
     }
-    const Voxel v = grid.voxelOf(p);
+    const Voxel v = grid.voxelOf(points[k]);
     std::size_t h = voxelHash(v) & mask;
     while (set[h].used && set[h].v != v) h = (h + 1) & mask;
     if (set[h].used) continue;
     set[h] = Key{v, true};
-    out.push_back(p);
+    ++taken;
+    f(k);
   }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
+                                             double voxel_m) {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(points.size() / 4);
+  forFirstInVoxel(points, voxel_m, [&](std::size_t k) { out.push_back(points[k]); });
+  return out;
+}
+
+std::vector<std::size_t> firstInVoxel(const std::vector<Eigen::Vector3f>& points, double voxel_m) {
+  std::vector<std::size_t> out;
+  forFirstInVoxel(points, voxel_m, [&](std::size_t k) { out.push_back(k); });
   return out;
 }
 

@@ -106,5 +106,7 @@ using HugeVector = std::vector<T, HugePageAllocator<T>>;
 // One point per voxel of size voxel_m (the first one met), in input order.
 std::vector<Eigen::Vector3f> voxelDownsample(const std::vector<Eigen::Vector3f>& points,
                                              double voxel_m);
+// The indices of those points: the first point met in each voxel, increasing.
+std::vector<std::size_t> firstInVoxel(const std::vector<Eigen::Vector3f>& points, double voxel_m);
 
 }  // namespace unilips::core

@@ -43,6 +43,10 @@ struct DensifyStageConfig {
   bool compensate_ego_motion = true;
   // A tracked object collects the scan's moving points inside its box grown by this, m.
   double object_margin_m = 0.2;
+  // Ours: a tracked object's accumulated points keep one per cube of this side in its box frame
+  // (the first in frame order), m; 0 = every point of every frame. A track seen for hundreds of
+  // frames would otherwise bring hundreds of copies of its surface into every dense frame.
+  double object_voxel_m = 0.03;
   std::vector<double> bin_edges_m = {0, 80, 150, 250};  // metrics range bins, m
 };
 

@@ -61,7 +61,7 @@ std::string outputsYaml(const RunConfig& c) {
       "  min_cluster_size: {}\n  min_samples: {}\n  max_edge_m: {}\n  drop_static_clusters: {}\n"
       "  far_range_m: {}\n  far_min_cluster_size: {}\n  far_min_samples: {}\n"
       "  gate_m: {}\n  min_hits: {}\n  max_misses: {}\n  knot_spacing_s: {}\n"
-      "densify:\n  enabled: {}\n  write_scans: {}\n  tracked_objects: {}\n"
+      "densify:\n  enabled: {}\n  write_scans: {}\n  tracked_objects: {}\n  object_voxel_m: {}\n"
       "  cull_per_camera: {}\n  depth_window_half_px: {}\n  depth_edge_half_px: {}\n"
       "  compensate_ego_motion: {}\n  max_range_m: {}\n  skip_hidden_blocks: {}\n"
       "  seen_through: {}\n  seen_through_azimuth_deg: {}\n  seen_through_elevation_deg: {}\n"
@@ -73,9 +73,9 @@ std::string outputsYaml(const RunConfig& c) {
       b.detect.hdbscan.min_cluster_size, b.detect.hdbscan.min_samples, b.detect.hdbscan.max_edge_m,
       b.detect.drop_static_clusters, b.detect.far_range_m, b.detect.far_min_cluster_size,
       b.detect.far_min_samples, b.tracker.gate_m, b.tracker.min_hits, b.tracker.max_misses,
-      b.smoothing.knot_spacing_s, d.enabled, d.write_scans, d.tracked_objects, d.cull_per_camera,
-      d.depth_window_half_px, d.depth_edge_half_px, d.compensate_ego_motion, d.frame.max_range_m,
-      d.frame.skip_hidden_blocks, d.frame.seen_through.enabled,
+      b.smoothing.knot_spacing_s, d.enabled, d.write_scans, d.tracked_objects, d.object_voxel_m,
+      d.cull_per_camera, d.depth_window_half_px, d.depth_edge_half_px, d.compensate_ego_motion,
+      d.frame.max_range_m, d.frame.skip_hidden_blocks, d.frame.seen_through.enabled,
       d.frame.seen_through.azimuth_bin_deg, d.frame.seen_through.elevation_bin_deg,
       d.frame.seen_through.base_m, d.frame.seen_through.alpha, rules[static_cast<int>(cu.rule)],
       cu.azimuth_bin_deg, cu.elevation_bin_deg, cu.alpha, cu.base_m, cu.fixed_threshold_m);

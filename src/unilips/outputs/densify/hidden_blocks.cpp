@@ -71,10 +71,15 @@ class RangeGrid {
         (col_hi - col_lo + 1) * (row_hi - row_lo + 1) > kMaxTestedBins)
       return false;
     const float bound = static_cast<float>(limit);
+    // The columns wrap in azimuth: [first, cols) then [0, rest) (fewer than cols in all).
+    const long first = (col_lo % cols + cols) % cols, span = col_hi - col_lo + 1;
+    const long head = std::min(span, cols - first), rest = span - head;
     for (long row = row_lo; row <= row_hi; ++row) {
       const float* line = r_min_->data() + row * cols;
-      for (long col = col_lo; col <= col_hi; ++col)
-        if (!(line[(col % cols + cols) % cols] < bound)) return false;
+      for (long col = first; col < first + head; ++col)
+        if (!(line[col] < bound)) return false;
+      for (long col = 0; col < rest; ++col)
+        if (!(line[col] < bound)) return false;
     }
     return true;
   }

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -183,13 +184,28 @@ namespace unilips::core {
 
 namespace {
 constexpr std::size_t kHuge = std::size_t{1} << 21;  // 2 MB: the x86-64 huge page
+std::size_t roundedToHuge(std::size_t bytes) {
+  return (bytes + kHuge - 1) & ~(kHuge - 1);
+}
 }  // namespace
 
 void* allocateHuge(std::size_t bytes) {
   if (bytes < kHuge) return ::operator new(bytes);
-  const std::size_t rounded = (bytes + kHuge - 1) & ~(kHuge - 1);
-  void* p = std::aligned_alloc(kHuge, rounded);
-  if (!p) throw std::bad_alloc();
+  // A mapping of its own, cut to 2 MB alignment, not a block of glibc's arenas: freed, it goes
+  // back to the system at once. The static map's arrays grow by reallocation while millions of
+  // cells are open, and the blocks they left behind stayed resident in the arenas (on the
+  // 1000-frame drive the build's peak was about 680 MB, 480 MB of it live).
+  const std::size_t rounded = roundedToHuge(bytes);
+  void* raw =
+      mmap(nullptr, rounded + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const auto begin = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t aligned = (begin + kHuge - 1) & ~(kHuge - 1);
+  if (aligned > begin) munmap(raw, aligned - begin);
+  const std::uintptr_t end = begin + rounded + kHuge;
+  if (end > aligned + rounded)
+    munmap(reinterpret_cast<void*>(aligned + rounded), end - aligned - rounded);
+  void* p = reinterpret_cast<void*>(aligned);
   madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without THP the pages stay 4 KB
   return p;
 }
@@ -198,7 +214,7 @@ void freeHuge(void* p, std::size_t bytes) {
   if (bytes < kHuge)
     ::operator delete(p);
   else
-    std::free(p);
+    munmap(p, roundedToHuge(bytes));
 }
 
 void releasePagesNow(void* p, std::size_t bytes) {

@@ -71,10 +71,11 @@ class VoxelHashMap {
 namespace unilips::core {
 
 // Allocator for the big voxel arrays that are read at random (hash tables and cells of the
-// static map, the map index): blocks of 2 MB and more are 2 MB aligned and advised onto
+// static map): blocks of 2 MB and more are mappings of their own, 2 MB aligned and advised onto
 // transparent huge pages (madvise), so a random access costs no TLB miss and a first touch one
-// page fault per 2 MB instead of per 4 KB (both are dear on virtual machines). Smaller blocks
-// come from operator new. Stateless: any two compare equal.
+// page fault per 2 MB instead of per 4 KB (both are dear on virtual machines), and a freed block
+// goes back to the system at once (glibc's arenas kept the blocks a growing array left behind).
+// Smaller blocks come from operator new. Stateless: any two compare equal.
 void* allocateHuge(std::size_t bytes);
 void freeHuge(void* p, std::size_t bytes);
 // The whole pages of [p, p + bytes) back to the system at once (madvise MADV_DONTNEED), for a

@@ -1,7 +1,6 @@
 #include "unilips/core/voxel_hash_map.hpp"
 
 #include <sys/mman.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -215,13 +214,6 @@ void freeHuge(void* p, std::size_t bytes) {
     ::operator delete(p);
   else
     munmap(p, roundedToHuge(bytes));
-}
-
-void releasePagesNow(void* p, std::size_t bytes) {
-  const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  const auto first = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
-  const auto last = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
-  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
 }
 
 namespace {

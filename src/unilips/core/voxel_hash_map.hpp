@@ -78,10 +78,6 @@ namespace unilips::core {
 // Smaller blocks come from operator new. Stateless: any two compare equal.
 void* allocateHuge(std::size_t bytes);
 void freeHuge(void* p, std::size_t bytes);
-// The whole pages of [p, p + bytes) back to the system at once (madvise MADV_DONTNEED), for a
-// block about to be freed that glibc might keep resident in its arena (once its mmap threshold
-// has risen past the block's size). The bytes read as zero afterwards.
-void releasePagesNow(void* p, std::size_t bytes);
 
 template <class T>
 struct HugePageAllocator {

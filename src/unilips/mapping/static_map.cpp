@@ -306,8 +306,7 @@ StaticMap buildStaticMap(const core::ScanSource& scans, const core::ScanFlags& m
       map.points[f.first_seen] = f.point;
       map.observations[f.first_seen] = f.observations;
     }
-    core::releasePagesNow(chunk.data(), chunk.capacity() * sizeof(Finished));
-    HugeVector<Finished>().swap(chunk);
+    HugeVector<Finished>().swap(chunk);  // unmapped at once (core::allocateHuge)
   });
   return map;
 }

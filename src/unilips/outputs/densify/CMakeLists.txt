@@ -2,7 +2,7 @@
 # occlusion culling -> dense scans and depth maps. Namespace unilips::densify.
 unilips_module(densify
   SOURCES occlusion_culling.cpp static_map_tiles.cpp hidden_blocks.cpp dense_frame.cpp depth_map.cpp
-          seen_through.cpp spherical_bins.cpp sensor_lanes.cpp
+          seen_through.cpp spherical_bins.cpp sensor_lanes.cpp block_bins.cpp
   DEPS unilips::core opencv::core
   PRIVATE_DEPS TBB::tbb opencv::imgproc)
 # No result changes; lets BinGrid::binsOf's loop vectorise (see the file).

@@ -8,6 +8,7 @@
 #include <limits>
 #include <utility>
 
+#include "unilips/outputs/densify/block_bins.hpp"
 #include "unilips/outputs/densify/seen_through.hpp"
 #include "unilips/outputs/densify/sensor_lanes.hpp"
 #include "unilips/outputs/densify/spherical_bins.hpp"
@@ -18,8 +19,8 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr uint32_t kNoBin = std::numeric_limits<uint32_t>::max();
-// A block is tested against the bins only when its bounding sphere covers at most this many
-// (nearby blocks cover thousands and are seldom hidden).
+// A block is tested against the bins only when it can reach at most this many (nearby blocks
+// reach thousands and are seldom hidden).
 constexpr long kMaxTestedBins = 4096;
 
 // The r_min grid of the culling, filled as points are added (one per calling thread, reused:
@@ -50,31 +51,16 @@ class RangeGrid {
     for (std::size_t k = 0; k < n; ++k) update(range_m[k], bin[first + k]);
   }
   float rMin(uint32_t bin) const { return (*r_min_)[bin]; }
-  // Whether every bin a sphere (centre c, sensor frame, radius rho) can reach holds a range
-  // below `limit`, m. False when the sphere is too near to be tested.
-  bool allBelow(const Eigen::Vector3d& c, double rho, double limit) const {
-    const double h = std::hypot(c.x(), c.y()), d = c.norm();
-    if (!(h > 1.01 * rho) || !(d > 2.0 * rho)) return false;
-    const double daz = std::asin(rho / h), del = std::asin(rho / d);
-    const double az = std::atan2(c.y(), c.x()) + detail::kPiD,
-                 el = std::atan2(c.z(), h) + 0.5 * detail::kPiD;
-    // One bin of margin on every side covers the approximate atan2 and float rounding.
-    const long col_lo = static_cast<long>(std::floor((az - daz) * grid_.cols_per_rad)) - 1;
-    const long col_hi = static_cast<long>(std::floor((az + daz) * grid_.cols_per_rad)) + 1;
-    const long row_lo =
-        std::max(0L, static_cast<long>(std::floor((el - del) * grid_.rows_per_rad)) - 1);
-    const long row_hi =
-        std::min(static_cast<long>(grid_.rows) - 1,
-                 static_cast<long>(std::floor((el + del) * grid_.rows_per_rad)) + 1);
+  // Whether every bin of `span` (detail::reachedBins) holds a range below `limit`, m. False
+  // for an empty span.
+  bool allBelow(const detail::BinSpan& span, double limit) const {
+    if (span.empty() || span.bins() > kMaxTestedBins) return false;
     const long cols = grid_.cols;
-    if (col_hi - col_lo + 1 >= cols ||
-        (col_hi - col_lo + 1) * (row_hi - row_lo + 1) > kMaxTestedBins)
-      return false;
     const float bound = static_cast<float>(limit);
     // The columns wrap in azimuth: [first, cols) then [0, rest) (fewer than cols in all).
-    const long first = (col_lo % cols + cols) % cols, span = col_hi - col_lo + 1;
-    const long head = std::min(span, cols - first), rest = span - head;
-    for (long row = row_lo; row <= row_hi; ++row) {
+    const long first = (span.col_lo % cols + cols) % cols, width = span.col_hi - span.col_lo + 1;
+    const long head = std::min(width, cols - first), rest = width - head;
+    for (long row = span.row_lo; row <= span.row_hi; ++row) {
       const float* line = r_min_->data() + row * cols;
       for (long col = first; col < first + head; ++col)
         if (!(line[col] < bound)) return false;
@@ -185,6 +171,7 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   // final r_min is at most the one seen here -- and cannot lower an r_min: it is skipped.
   // A block's points go to the sensor frame as gather() computes them (detail::toSensor), a
   // chunk at a time; a block within range whole (1 mm to spare) needs no test per point.
+  const Eigen::Matrix3d R_world_lidar = T_world_lidar.rotation();
   const detail::SensorFrame frame(T_world_lidar);
   alignas(32) float qx[detail::kSensorChunk], qy[detail::kSensorChunk], qz[detail::kSensorChunk],
       range[detail::kSensorChunk];
@@ -210,7 +197,13 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
     const Block& block = blocks_[c.block];
     const double nearest = std::max(0.0, c.nearest_m);
     const double limit = (1.0 - alpha) * nearest - base - 1e-3 * (1.0 + nearest);
-    if (limit > 0 && r_min.allBelow(c.centre_sensor, block.radius_m, limit)) continue;
+    if (limit > 0 &&
+        r_min.allBelow(detail::reachedBins(
+                           grid, c.centre_sensor,
+                           detail::boxReach(c.centre_sensor, block.radius_m,
+                                            block.half_extent_m.cast<double>(), R_world_lidar)),
+                       limit))
+      continue;
     const bool whole = c.centre_sensor.norm() + block.radius_m <= max_range_m - 1e-3;
     kept.push_back({c.block, static_cast<uint32_t>(bin.size()), whole});
     forTaken(c.block, whole,

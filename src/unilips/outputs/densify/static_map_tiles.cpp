@@ -147,8 +147,8 @@ StaticMapTiles::StaticMapTiles(const std::vector<Eigen::Vector3f>& points,
   for (std::size_t k = 0; k < tile_keys_.size(); ++k) {
     tile_block_.push_back(static_cast<uint32_t>(blocks_.size()));
     for (uint32_t o : block_starts[k])
-      blocks_.push_back(
-          Block{static_cast<uint32_t>(tile_begin[k] + o), Eigen::Vector3f::Zero(), 0.f});
+      blocks_.push_back(Block{static_cast<uint32_t>(tile_begin[k] + o), Eigen::Vector3f::Zero(),
+                              0.f, Eigen::Vector3f::Zero()});
   }
   tile_block_.push_back(static_cast<uint32_t>(blocks_.size()));
   // Each block's bounding sphere: the centre of its points' box, the farthest point from it.
@@ -166,6 +166,8 @@ StaticMapTiles::StaticMapTiles(const std::vector<Eigen::Vector3f>& points,
       blocks_[b].centre = centre.cast<float>();
       // The float centre moved by at most half an ulp per coordinate: covered by the margin.
       blocks_[b].radius_m = static_cast<float>(radius * (1 + 1e-6) + 1e-4);
+      const Eigen::Vector3d half = 0.5 * (hi.cast<double>() - lo.cast<double>());
+      blocks_[b].half_extent_m = ((half * (1 + 1e-6)).array() + 1e-4).matrix().cast<float>();
     }
   });
 }

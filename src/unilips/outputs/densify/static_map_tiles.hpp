@@ -1,8 +1,8 @@
 #pragma once
 // M_refined cut for the per-frame crop of the dense frames: square tiles on the world x-y plane
 // (the points within a range of a pose are found by visiting the few tiles that meet the disc),
-// each tile cut into small blocks with a bounding sphere, so that a block wholly hidden behind
-// what is nearer in its spherical bins is skipped without looking at its points.
+// each tile cut into small blocks with a bounding sphere and box, so that a block wholly hidden
+// behind what is nearer in its spherical bins is skipped without looking at its points.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
@@ -57,10 +57,10 @@ class StaticMapTiles {
   // The crop culled together with the occluders (sensor frame, m; e.g. the raw scan and the
   // moving objects): exactly cullCrop(gather(T, R), occluders, culling), faster. Blocks are
   // visited nearest first, and a block whose nearest possible range fails the rule in every bin
-  // its bounding sphere meets, against the r_min of the occluders and the blocks taken so far,
-  // is skipped without looking at its points: the rule would cull all of them (the final r_min
-  // is at most the one seen then), and they cannot lower an r_min.
-  // free_space as in cullCrop, tested from the bin and range the culling computed.
+  // it can reach (from its bounding sphere and box, detail::reachedBins), against the r_min of the
+  // occluders and the blocks taken so far, is skipped without looking at its points: the rule would
+  // cull all of them (the final r_min is at most the one seen then), and they cannot lower an
+  // r_min. free_space as in cullCrop, tested from the bin and range the culling computed.
   CulledCrop gatherVisible(const Eigen::Isometry3d& T_world_lidar, double max_range_m,
                            const std::vector<Eigen::Vector3f>& occluders_sensor,
                            const CullingConfig& culling,
@@ -89,6 +89,9 @@ class StaticMapTiles {
     uint32_t begin = 0;                  // points [begin, next block's begin)
     Eigen::Vector3f centre = {0, 0, 0};  // of the points' bounding box, world, m
     float radius_m = 0;                  // every point lies within this of the centre, m
+    // Half sides of the points' bounding box (world axes), with a margin for rounding, m: a flat
+    // block (road, roof) spans far fewer elevation bins than its sphere.
+    Eigen::Vector3f half_extent_m = {0, 0, 0};
   };
   // Indices of the tiles meeting the disc of radius r around t on the x-y plane.
   std::vector<std::size_t> tilesInRange(const Eigen::Vector3d& t, double r) const;

@@ -62,14 +62,29 @@ void densifyFrame(const StaticMapTiles& map, const Eigen::Isometry3d& T_world_li
   reserveFor(occluders, n_raw + n_objects);
   occluders.insert(occluders.end(), raw_points.begin(), raw_points.end());
   const double r2 = config.max_range_m * config.max_range_m;
+  // The object points in range, a chunk at a time, binned together for the free-space test
+  // (the bins of RawScanBins::seenThrough, found by the vectorised BinGrid::binsOf).
+  const detail::BinGrid grid(config.culling);
+  constexpr std::size_t kChunk = 256;
+  alignas(32) float qx[kChunk], qy[kChunk], qz[kChunk];
+  alignas(32) uint32_t bins[kChunk];
   for (const PlacedObject& o : objects) {
     const auto place = [&](std::span<const Eigen::Vector3f> points) {
-      for (const Eigen::Vector3f& p : points) {
-        const Eigen::Vector3d q = o.T_sensor_object * p.cast<double>();
-        if (!(q.squaredNorm() <= r2)) continue;
-        if (free_space && free_space->seenThrough(q.cast<float>())) continue;
-        occluders.push_back(q.cast<float>());
-        object_labels.push_back(o.label);
+      for (std::size_t k0 = 0; k0 < points.size(); k0 += kChunk) {
+        std::size_t m = 0;
+        for (std::size_t k = k0; k < std::min(points.size(), k0 + kChunk); ++k) {
+          const Eigen::Vector3d q = o.T_sensor_object * points[k].cast<double>();
+          if (!(q.squaredNorm() <= r2)) continue;
+          const Eigen::Vector3f f = q.cast<float>();
+          qx[m] = f.x(), qy[m] = f.y(), qz[m] = f.z(), ++m;
+        }
+        if (free_space) grid.binsOf(qx, qy, qz, m, bins);
+        for (std::size_t i = 0; i < m; ++i) {
+          const Eigen::Vector3f q(qx[i], qy[i], qz[i]);
+          if (free_space && free_space->seenThroughInBin(bins[i], q.norm())) continue;
+          occluders.push_back(q);
+          object_labels.push_back(o.label);
+        }
       }
     };
     place(o.points_object);

@@ -78,6 +78,31 @@ TEST(MapIndex, RadiusMatchesBruteForce) {
   EXPECT_EQ(got.front(), 17);
 }
 
+// countWithin() is the brute-force count capped at max_count, for radii below, at and above the
+// cell size; a point exactly at the radius counts; a query that is not finite finds none.
+TEST(MapIndex, CountWithinIsTheCappedBruteForceCount) {
+  auto pts = randomCloud(5000, 3.f, 9);
+  const std::size_t clustered = pts.size();
+  for (int k = 0; k < 200; ++k) pts.push_back(pts[7] + Eigen::Vector3f(0.001f * k, 0.f, 0.f));
+  const MapIndex index(pts, 0.5f);
+  auto queries = randomCloud(300, 3.5f, 10);
+  queries.push_back(pts[7]);
+  queries.push_back(pts[clustered + 50]);
+  for (const float r : {0.f, 0.1f, 0.5f, 1.f, 1.7f})
+    for (const std::size_t cap :
+         {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{1000}})
+      for (const auto& q : queries) {
+        const std::size_t want = std::min(cap, bruteRadius(pts, q, r).size());
+        ASSERT_EQ(index.countWithin(q, r, cap), want) << "r " << r << " cap " << cap;
+      }
+  const MapIndex line(std::vector<Eigen::Vector3f>{{0.f, 0.f, 0.f}, {1.f, 0.f, 0.f}}, 0.3f);
+  EXPECT_EQ(line.countWithin({0.f, 0.f, 0.f}, 1.f, 5), 2u);
+  EXPECT_EQ(line.countWithin({0.f, 0.f, 0.f}, 0.999f, 5), 1u);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(line.countWithin({nan, 0.f, 0.f}, 10.f, 5), 0u);
+  EXPECT_EQ(line.countWithin({0.f, 0.f, 0.f}, -1.f, 5), 0u);
+}
+
 // Equal distances: the smaller index; distance exactly max_dist counts as within.
 TEST(MapIndex, TiesAndBoundary) {
   const std::vector<Eigen::Vector3f> pts = {{1.f, 0.f, 0.f}, {-1.f, 0.f, 0.f}, {1.f, 0.f, 0.f}};

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <map>
+#include <random>
+
+#include "unilips/core/kdtree.hpp"
 #include "unilips/core/labels.hpp"
 #include "unilips/outputs/moving_objects.hpp"
 
@@ -96,6 +100,104 @@ TEST(MovingObjects, FromCandidates) {
   const std::vector<uint8_t> candidate = {1, 1, 1, 1, 0};
   EXPECT_EQ(movingFromCandidates(scan, candidate), (std::vector<uint8_t>{1, 1, 1, 0, 0}));
   EXPECT_THROW(movingFromCandidates(scan, {1, 0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace unilips::outputs
+
+namespace unilips::outputs {
+namespace {
+
+// The rules of moving_objects.hpp computed the plain way, from a k-NN search over all the
+// points concerned: the reference for the grid counts and the vote.
+std::vector<uint8_t> referenceMoving(const std::vector<Eigen::Vector3f>& pts,
+                                     const std::vector<uint8_t>& candidate, float r) {
+  std::vector<std::size_t> index;
+  std::vector<Eigen::Vector3f> sub;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    if (candidate[k]) index.push_back(k), sub.push_back(pts[k]);
+  const core::KdTree tree(sub);
+  std::vector<uint8_t> moving(pts.size(), 0);
+  for (std::size_t j = 0; j < sub.size(); ++j) {
+    const auto nn = tree.knn(sub[j], 3);  // itself and 2 others
+    moving[index[j]] = nn.size() == 3 && nn.back().distance_sq <= r * r;
+  }
+  return moving;
+}
+
+std::vector<uint16_t> referenceLabels(const std::vector<Eigen::Vector3f>& pts,
+                                      const std::vector<uint8_t>& moving,
+                                      std::vector<uint16_t> labels, float r) {
+  std::vector<std::size_t> index;
+  std::vector<Eigen::Vector3f> sub;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    if (moving[k]) index.push_back(k), sub.push_back(pts[k]);
+  const core::KdTree tree(sub);
+  std::vector<uint16_t> out(sub.size());
+  for (std::size_t j = 0; j < sub.size(); ++j) {
+    const uint16_t own = core::toStatic(labels[index[j]]);
+    const auto twin = [](uint16_t l) {
+      return l == lbl::kBicycle      ? lbl::kMovingBicyclist
+             : l == lbl::kMotorcycle ? lbl::kMovingMotorcyclist
+                                     : core::toMoving(l);
+    };
+    if (core::isMovable(own)) {
+      out[j] = twin(own);
+      continue;
+    }
+    std::map<uint16_t, int> votes;
+    for (const auto& nb : tree.knn(sub[j], 16)) {
+      if (nb.distance_sq > r * r) break;
+      const uint16_t l = core::toStatic(labels[index[nb.index]]);
+      if (core::isMovable(l)) ++votes[l];
+    }
+    uint16_t best = lbl::kCar;
+    int most = 0;
+    for (const auto& [l, v] : votes)
+      if (v > most) best = l, most = v;
+    out[j] = twin(best);
+  }
+  for (std::size_t j = 0; j < sub.size(); ++j) labels[index[j]] = out[j];
+  return labels;
+}
+
+// Random clusters of candidates (dense, sparse, lone points, pairs at about the radius) with
+// a mix of labels: the moving flags and labels equal the reference's, point for point.
+TEST(MovingObjects, GridCountsAndVotesEqualTheKnnReference) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.f, 1.f), wide(-40.f, 40.f);
+  const std::vector<uint16_t> palette = {lbl::kCar,   lbl::kRoad,    lbl::kPerson,   lbl::kBuilding,
+                                         lbl::kTruck, lbl::kBicycle, lbl::kUnlabeled};
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<uint16_t> labels;
+  for (int c = 0; c < 60; ++c) {
+    const Eigen::Vector3f centre(wide(rng), wide(rng), 0.1f * wide(rng));
+    const float spread = c % 3 == 0 ? 0.3f : c % 3 == 1 ? 1.2f : 3.f;
+    const int n = c % 5 == 0 ? 2 : 10 + c * 7;
+    for (int k = 0; k < n; ++k) {
+      pts.push_back(centre + spread * Eigen::Vector3f(u(rng), u(rng), u(rng)));
+      labels.push_back(palette[(c + (k % 4 == 0 ? k : 0)) % palette.size()]);
+    }
+  }
+  for (int k = 0; k < 300; ++k) {  // lone points, and pairs about 1 m apart
+    pts.emplace_back(wide(rng), wide(rng), 5.f);
+    labels.push_back(palette[k % palette.size()]);
+    if (k % 3 == 0)
+      pts.push_back(pts.back() + Eigen::Vector3f(1.f, 0.f, 0.f)), labels.push_back(lbl::kCar);
+  }
+  std::vector<uint8_t> candidate(pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) candidate[k] = k % 7 != 0;
+  for (const float r : {0.3f, 1.f}) {
+    MovingObjectsConfig config;
+    config.neighbour_radius_m = r;
+    const auto moving = movingFromCandidates(pts, candidate, config);
+    ASSERT_EQ(moving, referenceMoving(pts, candidate, r)) << "r " << r;
+    ASSERT_GT(std::count(moving.begin(), moving.end(), 1), 1000);
+    ASSERT_LT(std::count(moving.begin(), moving.end(), 1), static_cast<long>(pts.size()) - 300);
+    std::vector<uint16_t> got = labels;
+    labelMovingPoints(pts, moving, got, config);
+    EXPECT_EQ(got, referenceLabels(pts, moving, labels, r)) << "r " << r;
+  }
 }
 
 }  // namespace

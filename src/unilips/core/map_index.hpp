@@ -36,6 +36,9 @@ class MapIndex {
   int nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out = nullptr) const;
   // All point indices within r_m (distance <= r_m) of p, ascending. `out` is cleared first.
   void radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const;
+  // How many points lie within r_m (distance <= r_m) of p, counting stops at max_count (p's
+  // own cell first: in a dense neighbourhood that is enough). 0 for a p that is not finite.
+  std::size_t countWithin(const Eigen::Vector3f& p, float r_m, std::size_t max_count) const;
 
   // Two nearest queries in one walk over the cells within r_m of p: the nearest point within
   // r_m (distance <= r_m) of all points, and of the subset flagged in `flags` (one per point,

@@ -37,6 +37,34 @@ void MapIndex::radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out
   std::sort(out.begin(), out.end());
 }
 
+std::size_t MapIndex::countWithin(const Eigen::Vector3f& p, float r_m,
+                                  std::size_t max_count) const {
+  requireLookups();
+  if (packed_.empty() || max_count == 0 || !(r_m >= 0.f) || !std::isfinite(r_m) || !p.allFinite())
+    return 0;
+  const float eps = 1e-4f * cell_m_, r2 = r_m * r_m;
+  BlockMemo memo;
+  int64_t lo[3], hi[3], own[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(lo_[a], cellCoord(p[a] - r_m - eps, inv_cell_));
+    hi[a] = std::min(hi_[a], cellCoord(p[a] + r_m + eps, inv_cell_));
+    own[a] = cellCoord(p[a], inv_cell_);
+  }
+  std::size_t count = 0;
+  const auto scan = [&](int64_t x, int64_t y, int64_t z) {
+    const Range cell = findCell(x, y, z, &memo);
+    for (uint32_t s = cell.begin; s < cell.end && count < max_count; ++s)
+      count += packed_[s].distanceSq(p) <= r2 ? 1 : 0;
+    return count >= max_count;
+  };
+  if (scan(own[0], own[1], own[2])) return count;
+  for (int64_t x = lo[0]; x <= hi[0]; ++x)
+    for (int64_t y = lo[1]; y <= hi[1]; ++y)
+      for (int64_t z = lo[2]; z <= hi[2]; ++z)
+        if ((x != own[0] || y != own[1] || z != own[2]) && scan(x, y, z)) return count;
+  return count;
+}
+
 MapIndex::NearestTwo MapIndex::nearestTwo(const Eigen::Vector3f& p, float r_m,
                                           const std::vector<uint8_t>& flags) const {
   requireLookups();

@@ -34,7 +34,8 @@ std::vector<uint8_t> movingObjects(const std::vector<Eigen::Vector3f>& scan_sens
                                    const MovingObjectsConfig& config = {});
 
 // The second half of movingObjects: per point moving (1) when it is a candidate (non-zero in
-// `candidate`) with at least min_neighbours other candidates within neighbour_radius_m.
+// `candidate`) with at least min_neighbours other candidates within neighbour_radius_m. A point
+// that is not finite is never moving and neighbours none.
 std::vector<uint8_t> movingFromCandidates(const std::vector<Eigen::Vector3f>& scan_sensor,
                                           const std::vector<uint8_t>& candidate,
                                           const MovingObjectsConfig& config = {});

@@ -185,6 +185,30 @@ TEST(MapIndex, NearestTwoMatchesTwoNearestQueries) {
 
 // Dense clouds use blocks of 4 x 4 x 4 cells, sparse ones a table per cell: both answer as
 // brute force, across negative and positive cell coordinates and block borders.
+// With a cursor carried from query to query (along a walk, as a scan's points come, and
+// between two indexes), every answer equals brute force and the distance is the same.
+TEST(MapIndex, NearestWithACursorMatchesBruteForce) {
+  const auto pts = randomCloud(20000, 4.f, 21), other_pts = randomCloud(20000, 4.f, 22);
+  const MapIndex index(pts, 0.3f), other(other_pts, 0.3f);
+  std::vector<Eigen::Vector3f> walk;
+  for (int k = 0; k < 3000; ++k)
+    walk.emplace_back(-5.f + 0.0035f * k, 2.f * std::sin(0.01f * k), std::cos(0.003f * k));
+  MapIndex::Cursor cursor;
+  for (std::size_t k = 0; k < walk.size(); ++k) {
+    const bool switch_index = k % 97 == 0;  // now and then a query of the other index
+    const MapIndex& in = switch_index ? other : index;
+    const auto& cloud = switch_index ? other_pts : pts;
+    for (const float r : {0.1f, 0.3f, 1.f}) {
+      float d2 = -1.f;
+      const int got = in.nearest(walk[k], r, &d2, cursor);
+      ASSERT_EQ(got, bruteNearest(cloud, walk[k], r)) << k << " r " << r;
+      if (got >= 0) {
+        EXPECT_EQ(d2, (cloud[static_cast<std::size_t>(got)] - walk[k]).squaredNorm());
+      }
+    }
+  }
+}
+
 TEST(MapIndex, DenseAndSparseLayoutsMatchBruteForce) {
   for (const float half : {3.f, 300.f}) {  // about 50 vs far below 1 point per block
     const auto pts = randomCloud(5000, half, 12);

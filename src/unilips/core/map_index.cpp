@@ -171,12 +171,19 @@ void MapIndex::requireLookups() const {
 }
 
 int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out) const {
+  Cursor cursor;
+  return nearest(p, max_dist_m, distance_sq_out, cursor);
+}
+
+int MapIndex::nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out,
+                      Cursor& cursor) const {
   requireLookups();
   if (packed_.empty() || !(max_dist_m >= 0.f) || !p.allFinite()) return -1;
   float best_d2 = max_dist_m * max_dist_m;  // +inf for an unbounded search
   int best = -1;
   const float eps = 1e-4f * cell_m_;  // keeps the cell pruning conservative under rounding
-  BlockMemo memo;
+  if (cursor.owner_ != this) cursor.owner_ = this, cursor.memo_ = BlockMemo{};
+  BlockMemo& memo = cursor.memo_;
   int64_t c[3];
   int64_t k_min = 0, k_max = 0;  // shells below k_min miss the occupied bounds
   for (int a = 0; a < 3; ++a) {

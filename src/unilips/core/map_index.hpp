@@ -34,6 +34,13 @@ class MapIndex {
   // max_dist_m may be +infinity (nearest at any distance). Equal distances: smaller index.
   // distance_sq_out (optional) receives the squared distance, m^2.
   int nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out = nullptr) const;
+  // The same answer, for a caller that runs many queries in a row (the points of a scan, in
+  // their order): the cursor keeps the last block of cells looked up, which the next query
+  // mostly shares, so its table look-up is skipped. One cursor per thread; it may be used with
+  // another index (it then starts afresh).
+  class Cursor;
+  int nearest(const Eigen::Vector3f& p, float max_dist_m, float* distance_sq_out,
+              Cursor& cursor) const;
   // All point indices within r_m (distance <= r_m) of p, ascending. `out` is cleared first.
   void radius(const Eigen::Vector3f& p, float r_m, std::vector<int>& out) const;
   // How many points lie within r_m (distance <= r_m) of p, counting stops at max_count (p's
@@ -84,6 +91,15 @@ class MapIndex {
     uint64_t key = ~uint64_t{0};
     const Range* block = nullptr;  // its 64 ranges; null when the block is empty
   };
+
+ public:
+  class Cursor {
+    friend class MapIndex;
+    const MapIndex* owner_ = nullptr;
+    BlockMemo memo_;
+  };
+
+ private:
   Range findCell(int64_t x, int64_t y, int64_t z, BlockMemo* memo = nullptr) const;
   // The 64 cell ranges of a block (blocked_ only; key: pack of the block coordinates), null
   // when the block is empty.

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "unilips/core/se3.hpp"
@@ -30,6 +31,32 @@ TEST(Se3, ExpMatchesAngleAxisAndSmallAngles) {
   // Tiny rotation: the log stays accurate.
   xi << 0.1, 0, 0, 1e-9, 0, 0;
   EXPECT_NEAR((logSE3(expSE3(xi)) - xi).norm(), 0, 1e-12);
+}
+
+// The exponentials with one sin and cos are Eigen's AngleAxisd and the Jacobian's formula, to
+// the bit, over angles from 1e-13 to 3 rad.
+TEST(Se3, RotationFromSinCosIsAngleAxis) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), e(-13.0, 0.5);
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Vector3d phi = std::pow(10.0, e(rng)) * dir;
+    const double a = phi.norm();
+    const Eigen::Matrix3d want = a < 1e-12 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity() + hat(phi))
+                                           : Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
+    ASSERT_TRUE(expSO3(phi) == want) << phi.transpose();
+    Vector6d xi;
+    xi << u(rng), u(rng), u(rng), phi;
+    const Eigen::Isometry3d T = expSE3(xi);
+    ASSERT_TRUE(T.linear() == want);
+    const Eigen::Matrix3d W = hat(phi);
+    const Eigen::Matrix3d J =
+        a < 1e-6 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity() + 0.5 * W + W * W / 6.0)
+                 : Eigen::Matrix3d(Eigen::Matrix3d::Identity() + (1.0 - std::cos(a)) / (a * a) * W +
+                                   (a - std::sin(a)) / (a * a * a) * W * W);
+    ASSERT_TRUE(T.translation() == J * xi.head<3>()) << phi.transpose();
+    ASSERT_TRUE(leftJacobianSO3(phi) == J);
+  }
 }
 
 TEST(Se3, InterpolationIsConstantTwist) {

@@ -10,10 +10,41 @@ Eigen::Matrix3d hat(const Eigen::Vector3d& v) {
   return m;
 }
 
+namespace {
+
+// Rodrigues' formula for a unit axis with sin and cos of the angle given, in the order of
+// operations of Eigen::AngleAxisd::toRotationMatrix, so the same matrix to the bit (test:
+// Se3.RotationFromSinCosIsAngleAxis).
+Eigen::Matrix3d rotation(const Eigen::Vector3d& axis, double sin_a, double cos_a) {
+  const Eigen::Vector3d sin_axis = sin_a * axis, cos1_axis = (1.0 - cos_a) * axis;
+  Eigen::Matrix3d r;
+  double tmp = cos1_axis.x() * axis.y();
+  r(0, 1) = tmp - sin_axis.z();
+  r(1, 0) = tmp + sin_axis.z();
+  tmp = cos1_axis.x() * axis.z();
+  r(0, 2) = tmp + sin_axis.y();
+  r(2, 0) = tmp - sin_axis.y();
+  tmp = cos1_axis.y() * axis.z();
+  r(1, 2) = tmp - sin_axis.x();
+  r(2, 1) = tmp + sin_axis.x();
+  r.diagonal() = cos1_axis.cwiseProduct(axis).array() + cos_a;
+  return r;
+}
+
+// leftJacobianSO3 with sin and cos of |phi| given.
+Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& phi, double a, double sin_a, double cos_a) {
+  const Eigen::Matrix3d W = hat(phi);
+  if (a < 1e-6) return Eigen::Matrix3d::Identity() + 0.5 * W + W * W / 6.0;
+  return Eigen::Matrix3d::Identity() + (1.0 - cos_a) / (a * a) * W +
+         (a - sin_a) / (a * a * a) * W * W;
+}
+
+}  // namespace
+
 Eigen::Matrix3d expSO3(const Eigen::Vector3d& phi) {
   const double angle = phi.norm();
   if (angle < 1e-12) return Eigen::Matrix3d::Identity() + hat(phi);
-  return Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
+  return rotation(phi / angle, std::sin(angle), std::cos(angle));
 }
 
 Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
@@ -23,18 +54,19 @@ Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
 
 Eigen::Matrix3d leftJacobianSO3(const Eigen::Vector3d& phi) {
   const double a = phi.norm();
-  const Eigen::Matrix3d W = hat(phi);
-  if (a < 1e-6) return Eigen::Matrix3d::Identity() + 0.5 * W + W * W / 6.0;
-  return Eigen::Matrix3d::Identity() + (1.0 - std::cos(a)) / (a * a) * W +
-         (a - std::sin(a)) / (a * a * a) * W * W;
+  return leftJacobian(phi, a, std::sin(a), std::cos(a));
 }
 
 Eigen::Isometry3d expSE3(const Vector6d& xi) {
   const Eigen::Vector3d rho = xi.head<3>();
   const Eigen::Vector3d phi = xi.tail<3>();
+  // expSO3 and leftJacobianSO3 with one sin and cos between them (the deskew calls this per
+  // point time stamp: for KITTI's, per point).
+  const double a = phi.norm(), sin_a = std::sin(a), cos_a = std::cos(a);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = expSO3(phi);
-  T.translation() = leftJacobianSO3(phi) * rho;
+  T.linear() = a < 1e-12 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity() + hat(phi))
+                         : rotation(phi / a, sin_a, cos_a);
+  T.translation() = leftJacobian(phi, a, sin_a, cos_a) * rho;
   return T;
 }
 

@@ -7,8 +7,9 @@ namespace unilips::densify::detail {
 namespace {
 
 // Angle by which a span is widened on every side, rad, times 1 + d/h for the points' rounding.
-// binOf's atan2 is off by less than 1.2e-5 rad; its float arithmetic and the float
-// sensor-frame points (relative error ~6e-8) add less than 1e-6 rad times d/h.
+// binOf's atan2 is off by less than 1.2e-5 rad, and so is each of the span's own (the same
+// approxAtan2); the float arithmetic and the float sensor-frame points (relative error ~6e-8)
+// add less than 1e-6 rad times d/h.
 constexpr double kAngleMargin = 1e-4;
 
 }  // namespace
@@ -35,24 +36,30 @@ Reach boxReach(const Eigen::Vector3d& c, double radius_m, const Eigen::Vector3d&
 }
 
 BinSpan reachedBins(const BinGrid& grid, const Eigen::Vector3d& c, const Reach& reach) {
+  // Cheap bounds instead of libm's functions (this runs for every block near the sensor, tens
+  // of thousands per frame): approxAtan2 (within the margin), and asin(x) <= x / sqrt(1 - x^2).
+  const auto atan2f = [](double y, double x) {
+    return static_cast<double>(approxAtan2(static_cast<float>(y), static_cast<float>(x)));
+  };
+  const auto asinBound = [](double x) { return x / std::sqrt(1.0 - x * x); };
   const double rho = reach.radius_m;
-  const double h = std::hypot(c.x(), c.y()), d = c.norm();
+  const double h = std::sqrt(c.x() * c.x() + c.y() * c.y()), d = c.norm();
   if (!(h > 1.01 * rho) || !(d > 2.0 * rho)) return {};
   // Each half width at most the sphere's; the points' horizontal distances lie in h_lo .. h_hi.
   const double across = std::min(reach.across_m, rho), along = std::min(reach.along_m, rho),
                z_half = std::min(reach.z_half_m, rho);
-  const double h_lo = h - along, h_hi = std::hypot(h + along, across);
+  const double h_lo = h - along, h_hi = std::sqrt((h + along) * (h + along) + across * across);
   // Azimuth: a point's offset from c's is at most the sphere's angular radius, and at most
   // atan(across / h_lo) (its along-sight distance is at least h_lo > 0).
-  const double daz = std::min(std::asin(rho / h), std::atan2(across, h_lo));
+  const double daz = std::min(asinBound(rho / h), atan2f(across, h_lo));
   // Elevation: within the sphere's angular radius of c's, and between that of the lowest
   // height at the horizontal distance making it steepest and that of the highest height at
   // the one making it steepest upwards (the tighter bound for a flat block).
-  const double del = std::asin(rho / d), el = std::atan2(c.z(), h);
+  const double del = asinBound(rho / d), el = atan2f(c.z(), h);
   const double z_lo = c.z() - z_half, z_hi = c.z() + z_half;
-  const double el_lo = std::max(el - del, std::atan2(z_lo, z_lo > 0 ? h_hi : h_lo));
-  const double el_hi = std::min(el + del, std::atan2(z_hi, z_hi > 0 ? h_lo : h_hi));
-  const double az = std::atan2(c.y(), c.x()) + kPiD, margin = kAngleMargin * (1.0 + d / h);
+  const double el_lo = std::max(el - del, atan2f(z_lo, z_lo > 0 ? h_hi : h_lo));
+  const double el_hi = std::min(el + del, atan2f(z_hi, z_hi > 0 ? h_lo : h_hi));
+  const double az = atan2f(c.y(), c.x()) + kPiD, margin = kAngleMargin * (1.0 + d / h);
   BinSpan s;
   s.col_lo = static_cast<long>(std::floor((az - daz - margin) * grid.cols_per_rad));
   s.col_hi = static_cast<long>(std::floor((az + daz + margin) * grid.cols_per_rad));

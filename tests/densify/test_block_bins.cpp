@@ -37,9 +37,11 @@ TEST(BlockBins, EveryPointOfABoxFallsInTheBinsItReaches) {
     const BinGrid grid(config);
     std::size_t tested = 0, points = 0;
     for (int trial = 0; trial < 3000; ++trial) {
-      // A sensor far from the origin (float map coordinates), tilted; a box around it.
-      const Eigen::Isometry3d T = pose(1000.0 * unit(rng), -700.0 * unit(rng), 2.0, 6.3 * unit(rng),
-                                       0.1 * (unit(rng) - 0.5));
+      // A sensor far from the origin (float map coordinates: 1 km, or 20 km, where a float
+      // step is 2 mm), tilted; a box around it.
+      const double far = trial % 2 == 0 ? 1000.0 : 20000.0;
+      const Eigen::Isometry3d T = pose(far * unit(rng), -0.7 * far * unit(rng), 2.0,
+                                       6.3 * unit(rng), 0.1 * (unit(rng) - 0.5));
       const double distance = 3.0 + 247.0 * unit(rng) * unit(rng), bearing = 6.3 * unit(rng);
       const Eigen::Vector3d half(0.02 + unit(rng), 0.02 + unit(rng),
                                  trial % 3 == 0 ? 0.05 : 0.02 + unit(rng));
@@ -64,9 +66,10 @@ TEST(BlockBins, EveryPointOfABoxFallsInTheBinsItReaches) {
       const Eigen::Vector3d centre = 0.5 * (lo.cast<double>() + hi.cast<double>());
       double radius = 0;
       for (const auto& p : box) radius = std::max(radius, (p.cast<double>() - centre).norm());
-      radius = radius * (1 + 1e-6) + 1e-4;
+      const double margin = 1e-4 + 1.2e-7 * centre.cwiseAbs().maxCoeff();
+      radius = radius * (1 + 1e-6) + margin;
       const Eigen::Vector3d half_sides =
-          (0.5 * (hi.cast<double>() - lo.cast<double>()) * (1 + 1e-6)).array() + 1e-4;
+          (0.5 * (hi.cast<double>() - lo.cast<double>()) * (1 + 1e-6)).array() + margin;
       const Eigen::Matrix3d R_lidar_world = T.rotation().transpose();
       const Eigen::Vector3d c =
           R_lidar_world * (centre.cast<float>().cast<double>() - T.translation());

@@ -164,10 +164,12 @@ StaticMapTiles::StaticMapTiles(const std::vector<Eigen::Vector3f>& points,
       for (uint32_t k = blocks_[b].begin; k < blockEnd(b); ++k)
         radius = std::max(radius, (point(k).cast<double>() - centre).norm());
       blocks_[b].centre = centre.cast<float>();
-      // The float centre moved by at most half an ulp per coordinate: covered by the margin.
-      blocks_[b].radius_m = static_cast<float>(radius * (1 + 1e-6) + 1e-4);
+      // The float centre moved by at most half an ulp per coordinate (2^-24 of its largest):
+      // the margin covers that, far from the origin too.
+      const double margin = 1e-4 + 1.2e-7 * centre.cwiseAbs().maxCoeff();
+      blocks_[b].radius_m = static_cast<float>(radius * (1 + 1e-6) + margin);
       const Eigen::Vector3d half = 0.5 * (hi.cast<double>() - lo.cast<double>());
-      blocks_[b].half_extent_m = ((half * (1 + 1e-6)).array() + 1e-4).matrix().cast<float>();
+      blocks_[b].half_extent_m = ((half * (1 + 1e-6)).array() + margin).matrix().cast<float>();
     }
   });
 }

@@ -31,6 +31,12 @@ Eigen::Matrix3d rotation(const Eigen::Vector3d& axis, double sin_a, double cos_a
   return r;
 }
 
+// expSO3 with a = |phi| and its sin and cos given.
+Eigen::Matrix3d rotationOf(const Eigen::Vector3d& phi, double a, double sin_a, double cos_a) {
+  if (a < 1e-12) return Eigen::Matrix3d::Identity() + hat(phi);
+  return rotation(phi / a, sin_a, cos_a);
+}
+
 // leftJacobianSO3 with sin and cos of |phi| given.
 Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& phi, double a, double sin_a, double cos_a) {
   const Eigen::Matrix3d W = hat(phi);
@@ -42,9 +48,8 @@ Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& phi, double a, double sin_a,
 }  // namespace
 
 Eigen::Matrix3d expSO3(const Eigen::Vector3d& phi) {
-  const double angle = phi.norm();
-  if (angle < 1e-12) return Eigen::Matrix3d::Identity() + hat(phi);
-  return rotation(phi / angle, std::sin(angle), std::cos(angle));
+  const double a = phi.norm();
+  return rotationOf(phi, a, std::sin(a), std::cos(a));
 }
 
 Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
@@ -64,8 +69,7 @@ Eigen::Isometry3d expSE3(const Vector6d& xi) {
   // point time stamp: for KITTI's, per point).
   const double a = phi.norm(), sin_a = std::sin(a), cos_a = std::cos(a);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = a < 1e-12 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity() + hat(phi))
-                         : rotation(phi / a, sin_a, cos_a);
+  T.linear() = rotationOf(phi, a, sin_a, cos_a);
   T.translation() = leftJacobian(phi, a, sin_a, cos_a) * rho;
   return T;
 }

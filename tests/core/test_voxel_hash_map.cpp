@@ -56,6 +56,44 @@ TEST(VoxelHashMap, NearestMatchesBruteForceOverNeighbourVoxels) {
   }
 }
 
+// A query walk with small steps (an ICP's iterations), one memo along it: each answer is the
+// plain search's, to the bit, whether the step stayed in the voxel (the memo's look-ups reused)
+// or left it (the memo started afresh). Sparse points, so that many voxels are empty.
+TEST(VoxelHashMap, NearestWithAMemoIsThePlainSearch) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-4.f, 4.f);
+  std::normal_distribution<float> step(0.f, 0.12f);
+  VoxelHashMap map(1.0, 4);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 500; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  pts.push_back(pts[7]);  // a tie: the first one kept wins both ways
+  map.add(pts);
+  int stayed = 0, moved = 0, found = 0;
+  for (int walk = 0; walk < 200; ++walk) {
+    VoxelHashMap::NeighbourMemo memo;
+    Eigen::Vector3f q(u(rng), u(rng), u(rng));
+    for (int k = 0; k < 40; ++k) {
+      const Voxel before = memo.centre;
+      const bool had = memo.valid;
+      Eigen::Vector3f a = Eigen::Vector3f::Zero(), b = Eigen::Vector3f::Constant(-1.f);
+      double da = -1, db = -2;
+      const bool fa = map.nearest(q, a, da);
+      const bool fb = map.nearest(q, memo, b, db);
+      ASSERT_EQ(fa, fb) << "walk " << walk << " step " << k;
+      if (fa) {
+        ++found;
+        EXPECT_EQ(a, b) << "walk " << walk << " step " << k;
+        EXPECT_EQ(da, db);
+      }
+      if (had) (memo.centre == before ? stayed : moved)++;
+      q += Eigen::Vector3f(step(rng), step(rng), step(rng));
+    }
+  }
+  EXPECT_GT(stayed, 3000);  // both paths were taken many times
+  EXPECT_GT(moved, 500);
+  EXPECT_GT(found, 4000);
+}
+
 // Removal shifts entries back inside the open-addressing table: after many rounds of adds and
 // removals around a moving origin (the odometry's use), every voxel left holds exactly the
 // points a plain std::map of voxels holds, in the same order, and removed ones hold none.

@@ -31,9 +31,9 @@ inline uint64_t voxelHash(const Voxel& v) {
 
 VoxelHashMap::VoxelHashMap(double voxel_size_m, std::size_t max_points_per_voxel)
     : voxel_size_m_(voxel_size_m), max_points_(max_points_per_voxel) {
-  if (!(voxel_size_m > 0) || max_points_per_voxel == 0)
+  if (!(voxel_size_m > 0) || max_points_per_voxel == 0 || max_points_per_voxel > 65535)
     throw std::invalid_argument(
-        "VoxelHashMap: the voxel size and points per voxel must be positive");
+        "VoxelHashMap: the voxel size must be positive and the points per voxel 1..65535");
   clear();
 }
 
@@ -136,9 +136,10 @@ void VoxelHashMap::prefetch(const Eigen::Vector3f& q) const {
   __builtin_prefetch(&slots_[home(voxelOf(q))]);
 }
 
-bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
-                           double& distance_m) const {
-  const Voxel c = voxelOf(q);
+// Visits q's voxel, then the other 26 in a fixed order; ties go to the first point met.
+template <class PointsOf>
+bool VoxelHashMap::search(const Eigen::Vector3f& q, const Voxel& c, const PointsOf& pointsOf,
+                          Eigen::Vector3f& out, double& distance_m) const {
   const float size = static_cast<float>(voxel_size_m_);
   // Position of q inside its voxel: a neighbour voxel can only hold a point nearer than the
   // best so far when the gap from q to that voxel is smaller, so most of the 26 are skipped.
@@ -151,19 +152,14 @@ bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
     };
     const float gx = gap(dx, 0), gy = gap(dy, 1), gz = gap(dz, 2);
     if (gx * gx + gy * gy + gz * gz >= best) return;
-    const Voxel v(c.x() + dx, c.y() + dy, c.z() + dz);
-    for (std::size_t h = home(v);; h = (h + 1) & mask_) {  // pointsIn, inline
-      const Slot& s = slots_[h];
-      if (s.points.empty()) return;
-      if (s.key != v) continue;
-      for (const Eigen::Vector3f& p : s.points) {
-        const float d = (p - q).squaredNorm();
-        if (d < best) {
-          best = d;
-          best_point = &p;
-        }
+    const std::span<const Eigen::Vector3f> points =
+        pointsOf(9 * (dx + 1) + 3 * (dy + 1) + dz + 1, Voxel(c.x() + dx, c.y() + dy, c.z() + dz));
+    for (const Eigen::Vector3f& p : points) {
+      const float d = (p - q).squaredNorm();
+      if (d < best) {
+        best = d;
+        best_point = &p;
       }
-      return;
     }
   };
   visit(0, 0, 0);
@@ -175,6 +171,36 @@ bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
   out = *best_point;
   distance_m = std::sqrt(best);
   return true;
+}
+
+bool VoxelHashMap::nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out,
+                           double& distance_m) const {
+  return search(
+      q, voxelOf(q), [&](int, const Voxel& v) { return pointsIn(v); }, out, distance_m);
+}
+
+bool VoxelHashMap::nearest(const Eigen::Vector3f& q, NeighbourMemo& memo, Eigen::Vector3f& out,
+                           double& distance_m) const {
+  const Voxel c = voxelOf(q);
+  if (!memo.valid || memo.centre != c) {
+    memo.centre = c;
+    memo.valid = true;
+    memo.span.fill(0);
+  }
+  constexpr uint64_t kNone = 1;  // looked up, empty (no point lies at address 1)
+  constexpr uint64_t kAddress = (uint64_t{1} << 48) - 1;
+  const auto pointsOf = [&](int k, const Voxel& v) -> std::span<const Eigen::Vector3f> {
+    uint64_t& e = memo.span[static_cast<std::size_t>(k)];
+    if (e == 0) {
+      const std::span<const Eigen::Vector3f> points = pointsIn(v);
+      const auto address = reinterpret_cast<uintptr_t>(points.data());
+      if (address > kAddress) return points;  // not kept: looked up again next time
+      e = points.empty() ? kNone : (uint64_t{points.size()} << 48) | address;
+    }
+    if (e == kNone) return {};
+    return {reinterpret_cast<const Eigen::Vector3f*>(e & kAddress), e >> 48};
+  };
+  return search(q, c, pointsOf, out, distance_m);
 }
 
 }  // namespace unilips::core

@@ -2,6 +2,7 @@
 // Sparse voxel grid: points bucketed by integer voxel coordinates, at most
 // max_points_per_voxel kept per voxel (first come, first kept).
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -45,6 +46,18 @@ class VoxelHashMap {
   std::span<const Eigen::Vector3f> pointsIn(const Voxel& v) const;
   // Nearest stored point within the 27 voxels around q; returns false when none.
   bool nearest(const Eigen::Vector3f& q, Eigen::Vector3f& out, double& distance_m) const;
+  // What a search has looked up of the 27 voxels around one query's voxel: where each voxel's
+  // points are, or that it holds none. Valid while the map is unchanged.
+  struct NeighbourMemo {
+    Voxel centre = Voxel::Zero();
+    bool valid = false;
+    std::array<uint64_t, 27> span{};  // 0: not looked up; else (size << 48) | address
+  };
+  // nearest(q, out, distance_m), the same answer, with the voxels' look-ups kept in memo: a
+  // later query in the same voxel (the next ICP iteration's, after a small move) reads them
+  // there instead of probing the table. A memo of another voxel is started afresh.
+  bool nearest(const Eigen::Vector3f& q, NeighbourMemo& memo, Eigen::Vector3f& out,
+               double& distance_m) const;
   // A hint that nearest(q) comes soon: the table slot of q's voxel is fetched into the cache.
   void prefetch(const Eigen::Vector3f& q) const;
   double voxelSize() const { return voxel_size_m_; }
@@ -55,6 +68,11 @@ class VoxelHashMap {
     std::vector<Eigen::Vector3f> points;  // empty = free slot (a stored voxel holds >= 1)
   };
   std::size_t home(const Voxel& v) const;
+  // nearest() with the points of neighbour k = 9 (dx + 1) + 3 (dy + 1) + dz + 1 of c from
+  // pointsOf(k, v).
+  template <class PointsOf>
+  bool search(const Eigen::Vector3f& q, const Voxel& c, const PointsOf& pointsOf,
+              Eigen::Vector3f& out, double& distance_m) const;
   Slot& slotFor(const Voxel& v);  // the voxel's slot, a free one taken when absent
   void erase(std::size_t slot);
   void grow();

@@ -25,9 +25,12 @@ struct NormalEquations {
 
 // One linearisation: residual r = T p - q, Jacobian [I, -[T p]x] w.r.t. a left perturbation,
 // weighted by the Geman-McClure kernel w = k^2 / (k + r^2)^2 (scaled form).
+// memo[i]: source point i's look-ups of the voxels around it, kept from iteration to iteration
+// (the map does not change during an alignment).
 NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core::VoxelHashMap& map,
                           const Eigen::Isometry3d& T, double max_dist, double kernel,
-                          const std::vector<uint8_t>* on_ground) {
+                          const std::vector<uint8_t>* on_ground,
+                          std::vector<core::VoxelHashMap::NeighbourMemo>& memo) {
   const double k2 = kernel * kernel;
   const Eigen::Vector3d up = T.rotation().col(2);
   // Deterministic reduce: the same chunks summed in the same order on every run, so a log gives
@@ -37,12 +40,12 @@ NormalEquations linearise(const std::vector<Eigen::Vector3f>& source, const core
       [&](const tbb::blocked_range<std::size_t>& r, NormalEquations acc) {
         constexpr std::size_t kAhead = 8;  // the slot look-ups miss the cache: overlap them
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          if (i + kAhead < r.end())
+          if (i + kAhead < r.end() && !memo[i + kAhead].valid)  // later: the memo has them
             map.prefetch((T * source[i + kAhead].cast<double>()).cast<float>());
           const Eigen::Vector3d p = T * source[i].cast<double>();
           Eigen::Vector3f q;
           double d = 0;
-          if (!map.nearest(p.cast<float>(), q, d) || d > max_dist) continue;
+          if (!map.nearest(p.cast<float>(), memo[i], q, d) || d > max_dist) continue;
           Eigen::Vector3d res = p - q.cast<double>();
           Eigen::Matrix<double, 3, 6> J;
           J.leftCols<3>().setIdentity();
@@ -83,9 +86,10 @@ IcpResult alignPointToPoint(const std::vector<Eigen::Vector3f>& source,
   IcpResult result;
   result.T_map_scan = initial;
   if (source.empty() || map.numVoxels() == 0) return result;
+  std::vector<core::VoxelHashMap::NeighbourMemo> memo(source.size());
   for (int it = 0; it < config.max_iterations; ++it) {
     const NormalEquations ne =
-        linearise(source, map, result.T_map_scan, max_correspondence_m, kernel_m, on_ground);
+        linearise(source, map, result.T_map_scan, max_correspondence_m, kernel_m, on_ground, memo);
     result.correspondences = ne.n;
     result.iterations = it + 1;
     if (ne.n < 6) break;

@@ -116,3 +116,31 @@ TEST(ResumeFolder, AFolderThatIsNotARunIsRefused) {
   fs::remove_all(out.string() + ".partial");
   fs::remove_all(tempPath("tiny"));
 }
+
+// A stage's files are written while the next stage computes: when they cannot be written, the
+// run fails with the file named, keeps no checkpoint of that stage or a later one, and leaves
+// no finished-looking OUT; the next run then does that stage again.
+TEST_F(Resume, AStageWhoseFilesCannotBeWrittenFailsTheRunAndRunsAgain) {
+  const fs::path out = tempPath("unwritable");
+  const fs::path partial = out.string() + ".partial";
+  pipeline::RunConfig run;
+  run.densify.write_scans = false;
+  // As the LiDAR branch ends, a plain file takes the place of the mos_init folder.
+  const auto block = [&](const std::string& stage, int done, int total) {
+    if (stage == "mos" && done == total) std::ofstream(partial / "mos_init") << "in the way";
+  };
+  try {
+    pipeline::runPipeline(tempPath("drive"), out, run, block);
+    FAIL() << "the run went on without its mos_init files";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("mos_init"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+  for (const char* stage : {"lidar", "mapping", "image", "fusion"})
+    EXPECT_FALSE(fs::exists(partial / "state" / (std::string(stage) + ".bin"))) << stage;
+  fs::remove(partial / "mos_init");
+  const auto again = pipeline::runPipeline(tempPath("drive"), out, run);
+  EXPECT_EQ(again.stages_run.size(), 6u);
+  unilips::test::expectSameOutputs(tempPath("whole"), out);
+  fs::remove_all(out);
+}

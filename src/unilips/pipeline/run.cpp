@@ -5,6 +5,7 @@
 
 #include <array>
 #include <fstream>
+#include <future>
 #include <sstream>
 #include <stdexcept>
 
@@ -128,6 +129,28 @@ void release(core::ScanFlags& per_scan) {
   per_scan = core::ScanFlags{};
 }
 
+// A stage's output files and checkpoint, written on a thread of their own while the next stage
+// computes: the files are the slow, single-threaded end of each stage (2.6 s of a 1000-frame
+// run). Holds one write at a time: start() and wait() first finish the one before, and wait()
+// rethrows its error. The written results must not change until then.
+class BackgroundWrite {
+ public:
+  template <class F>
+  void start(F write) {
+    wait();
+    task_ = std::async(std::launch::async, std::move(write));
+  }
+  void wait() {
+    if (task_.valid()) task_.get();
+  }
+  ~BackgroundWrite() {
+    if (task_.valid()) task_.wait();  // a run failing elsewhere: its error is the one reported
+  }
+
+ private:
+  std::future<void> task_;
+};
+
 }  // namespace
 
 RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const RunConfig& config,
@@ -184,17 +207,25 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     io::writeTextAtomic(tmp / "log.txt", stamp.log);
   };
 
+  // The stages' results; the background write (destroyed before them) reads them.
   LidarBranchResult lidar;
+  MappingStageResult mapped;
+  ImageStageResult lifted;
+  FusionStageResult fused;
+  BoxesStageResult boxed;
+  BackgroundWrite written;
   ScanStore scans(tmp / "state" / "scans.tmp");  // deskewed, sensor frame; removed at the end
   if (!skipped(kLidar, loadLidarState(statePath(tmp, kLidar), keys[kLidar], lidar))) {
     begin(kLidar, {"poses/odometry.txt", "mos_init"});
     lidar =
         runLidarBranch(*seq, config.lidar, progress, false,
                        [&](std::size_t, const core::ScanPoints& points) { scans.append(points); });
-    writeLidarOutputs(tmp, *seq, lidar);
     stamp.metrics = lidarBranchMetrics(*seq, lidar);
     finish(kLidar, lidarLogLines(input, *seq, lidar));
-    saveLidarState(statePath(tmp, kLidar), stamp, lidar);
+    written.start([&, stamp = stamp] {
+      writeLidarOutputs(tmp, *seq, lidar);
+      saveLidarState(statePath(tmp, kLidar), stamp, lidar);
+    });
   }
   // Resumed after the LiDAR branch: the deskewed scans again from the log and the poses.
   const auto needScans = [&] {
@@ -205,7 +236,6 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     }
   };
 
-  MappingStageResult mapped;
   if (!skipped(kMapping, loadMappingState(statePath(tmp, kMapping), keys[kMapping], mapped))) {
     begin(kMapping, {"poses/refined.txt", "map/static.ply"});
     needScans();
@@ -214,56 +244,63 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
     mapping_config.use_imu = mapping_config.use_imu && config.lidar.use_imu;
     mapped = runMapping(*seq, scans, lidar.moving, lidar.poses, mapping_config);
     if (progress) progress("mapping", 1, 1);
-    writeMappingOutputs(tmp, mapped);
     addMappingMetrics(*seq, mapped, stamp.metrics);
     finish(kMapping, mappingLogLines(mapped));
-    saveMappingState(statePath(tmp, kMapping), stamp, mapped);
+    written.start([&, stamp = stamp] {
+      writeMappingOutputs(tmp, mapped);
+      saveMappingState(statePath(tmp, kMapping), stamp, mapped);
+    });
   }
   const auto& T_world_scan = mapped.refined.T_world_scan;
+  written.wait();         // the LiDAR branch's files are written (from lidar.moving among others)
   release(lidar.moving);  // f_mos's flags: read by the mapping stage only
 
-  ImageStageResult lifted;
   if (!skipped(kImage,
                loadImageState(statePath(tmp, kImage), keys[kImage], lifted, tmp / "state"))) {
     begin(kImage, {"seg2d", "lifted"});
     needScans();
     lifted = runImageStage(*seq, scans, T_world_scan, config.image, label_source.get(), progress,
                            tmp / "seg2d", tmp / "state");
-    writeImageOutputs(tmp, *seq, lifted);
     addImageMetrics(lifted, stamp.metrics);
     finish(kImage, imageLogLines(lifted));
-    saveImageState(statePath(tmp, kImage), stamp, lifted);
+    written.start([&, stamp = stamp] {
+      writeImageOutputs(tmp, *seq, lifted);
+      saveImageState(statePath(tmp, kImage), stamp, lifted);
+    });
   }
 
-  FusionStageResult fused;
   if (!skipped(kFusion,
                loadFusionState(statePath(tmp, kFusion), keys[kFusion], fused, tmp / "state"))) {
     begin(kFusion, {"labels", "mos", "map/refined.ply"});
     needScans();
     fused = runFusion(*seq, scans, T_world_scan, mapped.map, lifted, config.fusion, config.mapping,
                       progress, tmp / "state");
-    writeFusionOutputs(tmp, *seq, mapped.map, fused);
     addFusionMetrics(fused, stamp.metrics);
     finish(kFusion, fusionLogLines(fused));
-    saveFusionState(statePath(tmp, kFusion), stamp, fused);
+    written.start([&, stamp = stamp] {
+      writeFusionOutputs(tmp, *seq, mapped.map, fused);
+      saveFusionState(statePath(tmp, kFusion), stamp, fused);
+    });
   }
 
-  release(lifted.in_view);  // read by the fusion's scoring only
-  // Written to the map files and checkpoints, read by no later stage.
-  std::vector<uint32_t>().swap(mapped.map.observations);
-  std::vector<float>().swap(fused.static_probability);
-
-  BoxesStageResult boxed;
   if (!skipped(kBoxes, loadBoxesState(statePath(tmp, kBoxes), keys[kBoxes], boxed))) {
     begin(kBoxes, {"boxes"});
     needScans();
     boxed =
         runBoxes(*seq, scans, T_world_scan, lifted.lifted, fused.moving, config.boxes, progress);
-    writeBoxesOutputs(tmp, *seq, boxed);
     addBoxesMetrics(boxed, stamp.metrics);
     finish(kBoxes, boxesLogLines(boxed));
-    saveBoxesState(statePath(tmp, kBoxes), stamp, boxed);
+    written.start([&, stamp = stamp] {
+      writeBoxesOutputs(tmp, *seq, boxed);
+      saveBoxesState(statePath(tmp, kBoxes), stamp, boxed);
+    });
+  } else {
+    written.wait();
   }
+  // The fusion's files are written: what only they and the checkpoints read is freed.
+  release(lifted.in_view);  // read by the fusion's scoring only
+  std::vector<uint32_t>().swap(mapped.map.observations);
+  std::vector<float>().swap(fused.static_probability);
 
   if (!skipped(kDensify, loadStampOnly(statePath(tmp, kDensify), keys[kDensify]))) {
     begin(kDensify, {"dense"});
@@ -274,8 +311,10 @@ RunSummary runPipeline(const fs::path& input, const fs::path& out_arg, const Run
         fused.labels, fused.moving, boxed.tracks, config.densify, tmp, progress);
     addDensifyMetrics(dense, stamp.metrics);
     finish(kDensify, densifyLogLines(dense));
+    written.wait();
     saveStampOnly(statePath(tmp, kDensify), stamp);
   }
+  written.wait();
 
   // A report of the earlier outputs would no longer show this run's.
   if (!summary.stages_run.empty()) fs::remove_all(tmp / "report");

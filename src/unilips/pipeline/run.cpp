@@ -5,11 +5,11 @@
 
 #include <array>
 #include <fstream>
-#include <future>
 #include <sstream>
 #include <stdexcept>
 
 #include "unilips/io/atomic_file.hpp"
+#include "unilips/pipeline/background_write.hpp"
 #include "unilips/pipeline/memory.hpp"
 #include "unilips/pipeline/metrics.hpp"
 #include "unilips/pipeline/run_outputs.hpp"
@@ -128,28 +128,6 @@ void release(ScanValues<T>& per_scan) {
 void release(core::ScanFlags& per_scan) {
   per_scan = core::ScanFlags{};
 }
-
-// A stage's output files and checkpoint, written on a thread of their own while the next stage
-// computes: the files are the slow, single-threaded end of each stage (2.6 s of a 1000-frame
-// run). Holds one write at a time: start() and wait() first finish the one before, and wait()
-// rethrows its error. The written results must not change until then.
-class BackgroundWrite {
- public:
-  template <class F>
-  void start(F write) {
-    wait();
-    task_ = std::async(std::launch::async, std::move(write));
-  }
-  void wait() {
-    if (task_.valid()) task_.get();
-  }
-  ~BackgroundWrite() {
-    if (task_.valid()) task_.wait();  // a run failing elsewhere: its error is the one reported
-  }
-
- private:
-  std::future<void> task_;
-};
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "unilips/mapping/mapping.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
@@ -122,13 +124,13 @@ MappingResult refine(const core::ScanSource& scans, const core::ScanFlags& movin
   auto t0 = Clock::now();
   result.keyframes = selectKeyframes(T_world_scan_odometry, config);
   std::vector<Keyframe> kfs(result.keyframes.size());
-  for (std::size_t k = 0; k < kfs.size(); ++k) {
+  tbb::parallel_for(std::size_t{0}, kfs.size(), [&](std::size_t k) {  // independent keyframes
     const int i = result.keyframes[k];
     const auto scan = scans.scan(i);
     if (moving.count(i) != 0 && moving.count(i) != scan->size())
       throw std::invalid_argument("mapping::refine: moving flags differ in size from their scan");
     kfs[k] = makeKeyframe(i, *scan, moving[i], T_world_scan_odometry[i], config.registration);
-  }
+  });
   result.timings.keyframes_s = since(t0);
 
   t0 = Clock::now();

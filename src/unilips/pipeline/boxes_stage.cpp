@@ -27,7 +27,7 @@ std::vector<boxes::MovingScan> movingScans(const core::ScanSource& scans,
                                            const ScanValues<uint16_t>& labels,
                                            const ScanValues<uint8_t>& moving) {
   std::vector<boxes::MovingScan> out(scans.size());
-  for (std::size_t i = 0; i < scans.size(); ++i) {
+  tbb::parallel_for(std::size_t{0}, scans.size(), [&](std::size_t i) {  // scans are independent
     out[i].T_world_lidar = poses[i];
     const auto scan = scans.scan(i);
     const std::vector<uint8_t> scan_moving = moving.get(i);
@@ -37,7 +37,7 @@ std::vector<boxes::MovingScan> movingScans(const core::ScanSource& scans,
       out[i].points_sensor.push_back((*scan)[k]);
       out[i].labels.push_back(k < scan_labels.size() ? scan_labels[k] : core::label::kUnlabeled);
     }
-  }
+  });
   return out;
 }
 

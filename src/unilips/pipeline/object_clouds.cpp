@@ -43,28 +43,43 @@ std::vector<ObjectCloud> objectClouds(const core::ScanSource& scans,
       if (s.measured && s.frame >= 0 && static_cast<std::size_t>(s.frame) < scans.size())
         at[static_cast<std::size_t>(s.frame)].emplace_back(t, &s);
   std::vector<ObjectCloud> out(tracks.size());
-  for (std::size_t f = 0; f < at.size(); ++f) {  // frame order: each cloud in frame order
-    if (at[f].empty()) continue;
-    std::vector<Eigen::Vector3f> movers;
-    {
-      const auto scan = scans.scan(f);
-      const std::vector<uint8_t> scan_moving = moving.get(f);
-      for (std::size_t k = 0; k < scan->size() && k < scan_moving.size(); ++k)
-        if (scan_moving[k]) movers.push_back((*scan)[k]);
-    }
-    tbb::parallel_for(std::size_t{0}, at[f].size(), [&](std::size_t j) {
-      const auto [t, s] = at[f][j];  // one state per track and frame: disjoint outputs
-      const Eigen::Isometry3f T_box_lidar = (boxPose(s->box).inverse() * poses[f]).cast<float>();
-      const Eigen::Vector3f half = (s->box.size_lwh / 2.0).cast<float>() +
-                                   Eigen::Vector3f::Constant(static_cast<float>(margin_m));
-      const std::size_t first = out[t].points.size();
-      for (const Eigen::Vector3f& q : movers) {
-        const Eigen::Vector3f p = T_box_lidar * q;
-        if ((p.cwiseAbs() - half).maxCoeff() > 0) continue;
-        out[t].points.push_back(p);
+  // Frames in parallel, a batch at a time (each state's points inside its box kept until then),
+  // then appended to their clouds in frame order.
+  constexpr std::size_t kBatch = 64;
+  std::vector<std::vector<std::vector<Eigen::Vector3f>>> inside(kBatch);  // [frame][state]
+  for (std::size_t f0 = 0; f0 < at.size(); f0 += kBatch) {
+    const std::size_t f1 = std::min(at.size(), f0 + kBatch);
+    tbb::parallel_for(f0, f1, [&](std::size_t f) {
+      std::vector<std::vector<Eigen::Vector3f>>& in_box = inside[f - f0];
+      in_box.assign(at[f].size(), {});
+      if (at[f].empty()) return;
+      std::vector<Eigen::Vector3f> movers;
+      {
+        const auto scan = scans.scan(f);
+        const std::vector<uint8_t> scan_moving = moving.get(f);
+        for (std::size_t k = 0; k < scan->size() && k < scan_moving.size(); ++k)
+          if (scan_moving[k]) movers.push_back((*scan)[k]);
       }
-      if (out[t].points.size() > first) out[t].runs.emplace_back(s->frame, first);
+      for (std::size_t j = 0; j < at[f].size(); ++j) {
+        const boxes::TrackState* s = at[f][j].second;
+        const Eigen::Isometry3f T_box_lidar = (boxPose(s->box).inverse() * poses[f]).cast<float>();
+        const Eigen::Vector3f half = (s->box.size_lwh / 2.0).cast<float>() +
+                                     Eigen::Vector3f::Constant(static_cast<float>(margin_m));
+        for (const Eigen::Vector3f& q : movers) {
+          const Eigen::Vector3f p = T_box_lidar * q;
+          if ((p.cwiseAbs() - half).maxCoeff() > 0) continue;
+          in_box[j].push_back(p);
+        }
+      }
     });
+    for (std::size_t f = f0; f < f1; ++f)
+      for (std::size_t j = 0; j < at[f].size(); ++j) {
+        const std::vector<Eigen::Vector3f>& points = inside[f - f0][j];
+        if (points.empty()) continue;
+        ObjectCloud& cloud = out[at[f][j].first];
+        cloud.runs.emplace_back(at[f][j].second->frame, cloud.points.size());
+        cloud.points.insert(cloud.points.end(), points.begin(), points.end());
+      }
   }
   if (voxel_m > 0)
     tbb::parallel_for(std::size_t{0}, out.size(),

@@ -1,12 +1,14 @@
 #include "unilips/pipeline/densify_stage.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <utility>
 
 #include "unilips/io/image_png.hpp"
@@ -112,25 +114,33 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
   r.ran = true;
   const auto t0 = Clock::now();
   // M_refined: the map points flagged in_refined, tiled without a copy of them (a copy, when the
-  // labels or flags do not cover the map point for point).
-  const densify::StaticMapTiles tiles = [&] {
-    if (map_labels.size() == map_points.size() && in_refined.size() == map_points.size())
-      return densify::StaticMapTiles(map_points, map_labels, in_refined);
-    std::vector<Eigen::Vector3f> refined;
-    std::vector<uint16_t> refined_labels;
-    for (std::size_t m = 0; m < map_points.size() && m < in_refined.size(); ++m)
-      if (in_refined[m]) {
-        refined.push_back(map_points[m]);
-        refined_labels.push_back(m < map_labels.size() ? map_labels[m] : 0);
-      }
-    return densify::StaticMapTiles(std::move(refined), std::move(refined_labels));
-  }();
+  // labels or flags do not cover the map point for point). The tracked objects' clouds are
+  // gathered meanwhile: the two set-ups are independent, and neither keeps both cores busy.
+  std::optional<densify::StaticMapTiles> tiled;
+  std::vector<ObjectCloud> clouds;
+  tbb::parallel_invoke(
+      [&] {
+        if (map_labels.size() == map_points.size() && in_refined.size() == map_points.size()) {
+          tiled.emplace(map_points, map_labels, in_refined);
+          return;
+        }
+        std::vector<Eigen::Vector3f> refined;
+        std::vector<uint16_t> refined_labels;
+        for (std::size_t m = 0; m < map_points.size() && m < in_refined.size(); ++m)
+          if (in_refined[m]) {
+            refined.push_back(map_points[m]);
+            refined_labels.push_back(m < map_labels.size() ? map_labels[m] : 0);
+          }
+        tiled.emplace(std::move(refined), std::move(refined_labels));
+      },
+      [&] {
+        if (config.tracked_objects)
+          clouds = objectClouds(scans, poses, moving, tracks, config.object_margin_m,
+                                config.object_voxel_m);
+      });
+  const densify::StaticMapTiles& tiles = *tiled;
   std::vector<Eigen::Vector3f>().swap(map_points);  // the tiles hold their own sorted copy
   releaseFreedMemory();
-  const std::vector<ObjectCloud> clouds =
-      config.tracked_objects ? objectClouds(scans, poses, moving, tracks, config.object_margin_m,
-                                            config.object_voxel_m)
-                             : std::vector<ObjectCloud>{};
   const auto& cameras = seq.cameras();
   eval::DepthEvaluator dense_eval(eval::DepthEvalConfig{config.bin_edges_m, {}});
   eval::DepthEvaluator raw_eval(eval::DepthEvalConfig{config.bin_edges_m, {}});

@@ -68,6 +68,47 @@ TEST(SeenThrough, GroundStaysAndAPointAboveItDoesNot) {
   EXPECT_EQ(above, above_tried);
 }
 
+// The nearest returns written per culling bin (the dense frame's gather keeps them beside its
+// r_min) give the same verdict as the bin's own test, for culling bins that split the
+// free-space bins evenly and for ones that do not; bins outside the rows written never see
+// through.
+TEST(SeenThrough, NearestPerCullingBinGivesTheBinsVerdict) {
+  const auto raw = scan([](double a, double e) {
+    return std::abs(a) < 30 && e > -5 ? 20.0 : (e < -10 ? 8.0 + 0.01 * (a + 180) : 0.0);
+  });
+  CullingConfig even, uneven;
+  uneven.azimuth_bin_deg = 0.3, uneven.elevation_bin_deg = 0.25;
+  const std::vector<float> ranges = {0.3f, 2.0f, 6.5f, 9.0f, 10.0f, 18.0f, 19.5f, 35.0f};
+  for (const CullingConfig& culling : {even, uneven}) {
+    RawScanBins bins(raw, SeenThroughConfig{}, culling);
+    const detail::BinGrid grid(culling);
+    const float kUnset = -7.f;
+    std::vector<float> table(2 * grid.size(), kUnset);
+    const auto [first, end] = bins.writeNearest(table.data() + 1, 2);
+    ASSERT_LT(first, end);
+    EXPECT_GT(first, 0u);         // rows below the scan's lowest ring hold no return
+    EXPECT_LT(end, grid.size());  // nor rows above its highest
+    EXPECT_EQ(first % static_cast<std::size_t>(grid.cols), 0u);  // whole rows
+    int seen = 0;
+    for (std::size_t b = 0; b < grid.size(); ++b) {
+      EXPECT_EQ(table[2 * b], kUnset) << b;  // the other values are left alone
+      const bool inside = b >= first && b < end;
+      if (!inside) EXPECT_EQ(table[2 * b + 1], kUnset) << b;
+      for (const float r : ranges) {
+        const bool expected = bins.seenThroughInBin(static_cast<uint32_t>(b), r);
+        seen += expected;
+        if (inside)
+          ASSERT_EQ(bins.seenThroughAt(table[2 * b + 1], r), expected) << b << " " << r;
+        else
+          ASSERT_FALSE(expected) << b << " " << r;
+      }
+    }
+    EXPECT_GT(seen, 10000);
+    bins.reset({});
+    EXPECT_EQ(bins.writeNearest(table.data() + 1, 2), (std::pair<std::size_t, std::size_t>{0, 0}));
+  }
+}
+
 TEST(SeenThrough, RejectsInvalidBinsAndThresholds) {
   SeenThroughConfig c;
   c.azimuth_bin_deg = 0;

@@ -23,15 +23,28 @@ constexpr uint32_t kNoBin = std::numeric_limits<uint32_t>::max();
 // reach thousands and are seldom hidden).
 constexpr long kMaxTestedBins = 4096;
 
-// The r_min grid of the culling, filled as points are added (one per calling thread, reused:
-// 1.6 M bins at the default 0.2 deg), and each added point's bin.
+// The r_min grid of the culling, filled as points are added, and each added point's bin. Beside
+// each bin's r_min lies the nearest raw return of the free-space bin holding it (+inf without
+// the free-space test, RawScanBins::writeNearest): the last pass reads both from one cache line.
+// One table per calling thread, reused (1.6 M bins at the default 0.2 deg); only the bins the
+// last call wrote are set back to +inf.
 class RangeGrid {
  public:
-  RangeGrid(const detail::BinGrid& grid, const CullingConfig& c)
+  RangeGrid(const detail::BinGrid& grid, const CullingConfig& c, const RawScanBins* free_space)
       : grid_(grid), min_range_(static_cast<float>(c.min_range_m)) {
-    thread_local std::vector<float> kept;
-    r_min_ = &kept;
-    r_min_->assign(grid.size(), kInf);
+    thread_local Table table;
+    t_ = &table;
+    if (table.values.size() != 2 * grid.size()) {
+      table.values.assign(2 * grid.size(), kInf);
+    } else if (table.lo < table.hi) {
+      std::fill(table.values.begin() + static_cast<std::ptrdiff_t>(2 * table.lo),
+                table.values.begin() + static_cast<std::ptrdiff_t>(2 * table.hi), kInf);
+    }
+    table.lo = grid.size(), table.hi = 0;
+    if (free_space) {
+      const auto [first, end] = free_space->writeNearest(table.values.data() + 1, 2);
+      if (first < end) table.lo = first, table.hi = end;
+    }
   }
   // Adds sensor-frame points q[0, n) exactly as visibleMask bins them (their bins found four at
   // a time, BinGrid::binsOf); each one's bin is appended to `bin` (kNoBin: it takes no part).
@@ -50,7 +63,9 @@ class RangeGrid {
     grid_.binsOf(x, y, z, n, bin.data() + first);
     for (std::size_t k = 0; k < n; ++k) update(range_m[k], bin[first + k]);
   }
-  float rMin(uint32_t bin) const { return (*r_min_)[bin]; }
+  float rMin(uint32_t bin) const { return t_->values[2 * std::size_t{bin}]; }
+  // Per bin b: [2 b] its r_min, [2 b + 1] the nearest raw return of its free-space bin, m.
+  const float* values() const { return t_->values.data(); }
   // Whether every bin of `span` (detail::reachedBins) holds a range below `limit`, m. False
   // for an empty span.
   bool allBelow(const detail::BinSpan& span, double limit) const {
@@ -61,28 +76,33 @@ class RangeGrid {
     const long first = (span.col_lo % cols + cols) % cols, width = span.col_hi - span.col_lo + 1;
     const long head = std::min(width, cols - first), rest = width - head;
     for (long row = span.row_lo; row <= span.row_hi; ++row) {
-      const float* line = r_min_->data() + row * cols;
+      const float* line = t_->values.data() + 2 * row * cols;
       for (long col = first; col < first + head; ++col)
-        if (!(line[col] < bound)) return false;
+        if (!(line[2 * col] < bound)) return false;
       for (long col = 0; col < rest; ++col)
-        if (!(line[col] < bound)) return false;
+        if (!(line[2 * col] < bound)) return false;
     }
     return true;
   }
 
  private:
+  struct Table {
+    std::vector<float> values;
+    std::size_t lo = 0, hi = 0;  // bins [lo, hi) may hold values other than +inf
+  };
   void update(float r, uint32_t& bin) {
     if (!(std::isfinite(r) && r >= min_range_)) {
       bin = kNoBin;
       return;
     }
-    float& slot = (*r_min_)[bin];
+    float& slot = t_->values[2 * std::size_t{bin}];
     slot = std::min(slot, r);
+    t_->lo = std::min<std::size_t>(t_->lo, bin), t_->hi = std::max<std::size_t>(t_->hi, bin + 1);
   }
 
   const detail::BinGrid& grid_;
   float min_range_;
-  std::vector<float>* r_min_;
+  Table* t_;
 };
 
 }  // namespace
@@ -133,7 +153,7 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
   }
   visibleMask({}, culling);  // the same configuration errors as the culling itself
   const detail::BinGrid grid(culling);
-  RangeGrid r_min(grid, culling);
+  RangeGrid r_min(grid, culling, free_space);
   // Per point taken (occluders first) its bin. Kept by the calling thread across calls; nothing
   // below waits on TBB, so no other call can run on this thread in the meantime and share it.
   // Only the bin is kept per point (4 bytes; millions of points on a long drive): the last pass
@@ -221,14 +241,19 @@ void StaticMapTiles::appendVisible(const Eigen::Isometry3d& T_world_lidar, doubl
     occluder_visible[j] = visible(bin[j], occluders_sensor[j].norm()) ? 1 : 0;
   // The visible map points in the order of gather(): by block (stored in tile order), the
   // blocks' points taken again as in the first pass.
+  // The free-space test from the nearest return stored beside the bin's r_min.
   std::sort(kept.begin(), kept.end());
+  const float* values = r_min.values();
   for (const Kept& kb : kept) {
     uint32_t j = kb.first;
     forTaken(kb.block, kb.whole, [&](uint32_t k0, std::size_t m) {
       for (std::size_t i = 0; i < m; ++i) {
         const uint32_t bn = bin[j++];
         const float r = range[i];
-        if (!visible(bn, r) || (free_space && free_space->seenThroughInBin(bn, r))) continue;
+        if (bn == kNoBin) continue;
+        const float* v = values + 2 * std::size_t{bn};
+        if (!(r <= v[0] + b + a * r) || (free_space && free_space->seenThroughAt(v[1], r)))
+          continue;
         const uint32_t k = k0 + offset[i];
         points.emplace_back(qx[i], qy[i], qz[i]);
         if (labels) labels->push_back(labels_[k]);

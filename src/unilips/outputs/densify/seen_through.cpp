@@ -54,14 +54,34 @@ void RawScanBins::reset(const std::vector<Eigen::Vector3f>& raw) {
   const auto cols = static_cast<uint32_t>(culling_grid_.cols);
   raw_bins_.resize(raw.size());
   culling_grid_.binsOf(raw.data(), raw.size(), raw_bins_.data());
+  row_lo_ = std::numeric_limits<uint32_t>::max(), row_hi_ = 0;
   for (std::size_t k = 0; k < raw.size(); ++k) {
     const float r = raw[k].norm();
     if (!(r >= min_range) || !std::isfinite(r)) continue;
     const uint32_t b = raw_bins_[k];
-    float& nearest =
-        nearest_m_[static_cast<std::size_t>(row_of_[b / cols]) * cols_ + col_of_[b % cols]];
+    const uint32_t row = row_of_[b / cols];
+    row_lo_ = std::min(row_lo_, row), row_hi_ = std::max(row_hi_, row);
+    float& nearest = nearest_m_[static_cast<std::size_t>(row) * cols_ + col_of_[b % cols]];
     nearest = std::min(nearest, r);
   }
+}
+
+std::pair<std::size_t, std::size_t> RawScanBins::writeNearest(float* out,
+                                                              std::size_t stride) const {
+  // row_of_ never decreases: the culling rows of free-space rows [row_lo_, row_hi_] are
+  // consecutive.
+  const auto rows = static_cast<std::size_t>(culling_grid_.rows);
+  const auto cols = static_cast<std::size_t>(culling_grid_.cols);
+  std::size_t first = rows, end = 0;
+  for (std::size_t row = 0; row < rows; ++row) {
+    if (row_of_[row] < row_lo_ || row_of_[row] > row_hi_) continue;
+    first = std::min(first, row), end = row + 1;
+    const float* nearest = nearest_m_.data() + static_cast<std::size_t>(row_of_[row]) * cols_;
+    float* line = out + row * cols * stride;
+    for (std::size_t col = 0; col < cols; ++col) line[col * stride] = nearest[col_of_[col]];
+  }
+  if (first >= end) return {0, 0};
+  return {first * cols, end * cols};
 }
 
 bool RawScanBins::builtWith(const SeenThroughConfig& c, const CullingConfig& culling) const {

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "unilips/outputs/densify/spherical_bins.hpp"
@@ -49,6 +50,14 @@ class RawScanBins {
   // The same for a point already binned by the culling (detail::BinGrid of `culling`), at
   // range_m from the sensor (inline: the dense frame's gather asks it for every visible point).
   bool seenThroughInBin(uint32_t culling_bin, float range_m) const;
+  // The rule given the nearest return of the point's free-space bin (+inf when it is empty):
+  // seenThroughInBin(bin, r) == seenThroughAt(nearest of bin's free-space bin, r).
+  bool seenThroughAt(float nearest_m, float range_m) const;
+  // The nearest return of the free-space bin holding each culling bin, written to
+  // out[bin * stride] for the bins of the culling rows whose free-space rows hold returns;
+  // every other bin's is +inf and not written. Returns those bins, [first, end) (empty when the
+  // scan has none): the caller's table must hold +inf outside them.
+  std::pair<std::size_t, std::size_t> writeNearest(float* out, std::size_t stride) const;
 
  private:
   SeenThroughConfig config_;
@@ -59,16 +68,22 @@ class RawScanBins {
   uint32_t cols_ = 0;                      // free-space columns
   std::vector<float> nearest_m_;           // per free-space bin, +inf when empty
   std::vector<uint32_t> raw_bins_;         // reset()'s culling bin per raw point (kept memory)
+  uint32_t row_lo_ = 1, row_hi_ = 0;       // free-space rows holding returns (none: lo > hi)
 };
+
+inline bool RawScanBins::seenThroughAt(float nearest, float r) const {
+  if (!std::isfinite(r) || !(r > 0.f)) return false;
+  const float beyond = r + static_cast<float>(config_.base_m + config_.alpha * r);
+  return std::isfinite(nearest) && nearest > beyond;  // an empty bin gives no evidence
+}
 
 inline bool RawScanBins::seenThroughInBin(uint32_t culling_bin, float r) const {
   if (!std::isfinite(r) || !(r > 0.f)) return false;
   // (bin + 0.5) / cols lies at least 0.5 / cols from an integer, far above the rounding.
   const auto row = static_cast<uint32_t>((culling_bin + 0.5) * inv_culling_cols_);
   const uint32_t col = culling_bin - row * static_cast<uint32_t>(culling_grid_.cols);
-  const float nearest = nearest_m_[static_cast<std::size_t>(row_of_[row]) * cols_ + col_of_[col]];
-  const float beyond = r + static_cast<float>(config_.base_m + config_.alpha * r);
-  return std::isfinite(nearest) && nearest > beyond;  // an empty bin gives no evidence
+  return seenThroughAt(nearest_m_[static_cast<std::size_t>(row_of_[row]) * cols_ + col_of_[col]],
+                       r);
 }
 
 }  // namespace unilips::densify

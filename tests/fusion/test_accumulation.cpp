@@ -93,7 +93,7 @@ TEST(LabelAccumulator, DeterministicAcrossThreads) {
   for (int s = 0; s < 3; ++s) {
     a.addScan(scan, Eigen::Isometry3d::Identity(), labels);
     b.addScan(scan, Eigen::Isometry3d::Identity(), labels);
-    c.addScan(scan, labels, matches);
+    c.addScan(labels, matches);
   }
   ASSERT_GT(a.associated(), 0u);
   EXPECT_EQ(a.associated(), b.associated());
@@ -105,7 +105,9 @@ TEST(LabelAccumulator, DeterministicAcrossThreads) {
     EXPECT_EQ(a.countsOf(i).count, c.countsOf(i).count);
   }
   const ScanMatches narrow = matchScan(index, scan, Eigen::Isometry3f::Identity(), 0.1f);
-  EXPECT_THROW(c.addScan(scan, labels, narrow), std::invalid_argument);
+  EXPECT_THROW(c.addScan(labels, narrow), std::invalid_argument);
+  EXPECT_THROW(c.addScan(std::vector<uint16_t>(labels.begin(), labels.end() - 1), matches),
+               std::invalid_argument);
 }
 
 // Counts are kept only for the map points that get votes, in chunks: they equal counts kept for
@@ -134,7 +136,7 @@ TEST(LabelAccumulator, CountsOfVotedPointsOnlyEqualCountsOfEveryPoint) {
       labels.push_back(pool[pick(rng)]);
       every[m].add(labels.back());
     }
-    acc.addScan(std::vector<Eigen::Vector3f>(labels.size()), labels, matches);
+    acc.addScan(labels, matches);
   }
   ASSERT_EQ(acc.size(), n);
   std::size_t voted = 0;

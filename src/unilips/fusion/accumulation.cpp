@@ -92,13 +92,13 @@ void LabelAccumulator::addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
   }
 }
 
-void LabelAccumulator::addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
-                               const std::vector<uint16_t>& labels, const ScanMatches& matches) {
+void LabelAccumulator::addScan(const std::vector<uint16_t>& labels, const ScanMatches& matches) {
   const auto radius = static_cast<float>(config_.max_correspondence_m);
-  if (labels.size() != scan_sensor.size() || matches.match.size() != scan_sensor.size() ||
-      !(matches.radius_m >= radius))
-    throw std::invalid_argument("LabelAccumulator::addScan: labels, scan and matches differ");
-  for (std::size_t j = 0; j < scan_sensor.size(); ++j) {
+  if (labels.size() != matches.match.size() || !(matches.radius_m >= radius))
+    throw std::invalid_argument("LabelAccumulator::addScan: " + std::to_string(labels.size()) +
+                                " labels for " + std::to_string(matches.match.size()) +
+                                " matches, or matches of a smaller radius");
+  for (std::size_t j = 0; j < labels.size(); ++j) {
     if (isNoLabel(labels[j])) continue;
     const int m = matches.within(j, radius);
     if (m >= 0) add(static_cast<std::size_t>(m), labels[j]);

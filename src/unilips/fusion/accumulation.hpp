@@ -60,10 +60,10 @@ class LabelAccumulator {
   void addScan(const std::vector<Eigen::Vector3f>& scan_sensor,
                const Eigen::Isometry3d& T_world_scan, const std::vector<uint16_t>& labels);
   // The same with the scan's nearest map points found beforehand (matchScan over this index,
-  // with the scan's pose and a radius of at least max_correspondence_m): the same counts.
-  // Throws std::invalid_argument on mismatched sizes or a smaller radius.
-  void addScan(const std::vector<Eigen::Vector3f>& scan_sensor, const std::vector<uint16_t>& labels,
-               const ScanMatches& matches);
+  // with the scan's pose and a radius of at least max_correspondence_m): the same counts, from
+  // the labels and matches alone (one each per scan point). Throws std::invalid_argument on
+  // mismatched sizes or a smaller radius.
+  void addScan(const std::vector<uint16_t>& labels, const ScanMatches& matches);
 
   std::size_t size() const { return counts_index_.size(); }  // map points
   // Map point m's counts (all zero while it has no vote); m < size().

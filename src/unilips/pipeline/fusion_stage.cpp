@@ -132,7 +132,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
       fusion::LabelAccumulator accumulator(index, map.points.size(), config.accumulation);
       if (r.has_semantics && config.accumulate)
         for (std::size_t i = 0; i < n; ++i)
-          accumulator.addScan(*scans.scan(i), image.lifted.get(i), matches.get(i));
+          accumulator.addScan(image.lifted.get(i), matches.get(i));  // the scan is not read
       r.map_labels = accumulator.labels();
       r.accumulate_s = secondsSince(t0);
       t0 = Clock::now();

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
+#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -86,6 +88,48 @@ TEST(ObservationWindow, KeepsTheFirstAndLastScanMatchingWithinTheRadius) {
   EXPECT_FALSE(w.seen(1));
   EXPECT_FALSE(w.seen(2));
   EXPECT_THROW(w.addScan(1, m, 1.5f), std::invalid_argument);  // beyond the search radius
+}
+
+// Scans of many points (the threads share them) matching the same map points, added out of
+// order: each map point keeps the smallest and largest scan, as a serial min / max does.
+TEST(ObservationWindow, ManyThreadsAndScansOutOfOrderGiveTheSerialWindows) {
+  constexpr std::size_t kMap = 1000;
+  ObservationWindow w(kMap);
+  std::vector<int32_t> first(kMap, std::numeric_limits<int32_t>::max()), last(kMap, -1);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> point(-1, static_cast<int>(kMap) + 10);  // some out of range
+  std::uniform_real_distribution<float> d2(0.f, 0.2f);
+  std::vector<uint32_t> order(40);
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (const uint32_t scan : order) {
+    ScanMatches m;
+    m.radius_m = 1.f;
+    // Each scan matches only a part of the map, so the windows differ from point to point.
+    const int part = static_cast<int>(scan % 4);
+    for (int j = 0; j < 50000; ++j) {
+      int p = point(rng);
+      if (p >= 0 && p < static_cast<int>(kMap) && p % 4 != part && j % 3 != 0) p = -1;
+      m.match.push_back({p, d2(rng)});
+      const auto& match = m.match.back();
+      if (p >= 0 && p < static_cast<int>(kMap) && match.distance_sq <= 0.3f * 0.3f) {
+        first[static_cast<std::size_t>(p)] =
+            std::min(first[static_cast<std::size_t>(p)], static_cast<int32_t>(scan));
+        last[static_cast<std::size_t>(p)] =
+            std::max(last[static_cast<std::size_t>(p)], static_cast<int32_t>(scan));
+      }
+    }
+    w.addScan(scan, m, 0.3f);
+  }
+  int spread = 0;
+  for (std::size_t p = 0; p < kMap; ++p) {
+    ASSERT_EQ(w.seen(p), last[p] >= 0) << p;
+    if (!w.seen(p)) continue;
+    EXPECT_EQ(w.first(p), first[p]) << p;
+    EXPECT_EQ(w.last(p), last[p]) << p;
+    spread += w.last(p) - w.first(p) > 20;
+  }
+  EXPECT_GT(spread, 100);
 }
 
 TEST(ShortLived, TheTrailLeavesTheWallAndTheExceptionsStay) {

@@ -17,23 +17,22 @@ void ObservationWindow::addScan(uint32_t scan, const ScanMatches& matches, float
   if (!(radius_m <= matches.radius_m))
     throw std::invalid_argument("ObservationWindow: radius beyond the matches' search radius");
   const auto s = static_cast<int32_t>(scan);
-  // In parallel: a map point's first / last scan only move towards s, through atomic min / max,
-  // so the windows do not depend on the threads' order.
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, matches.match.size(), 4096),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t j = r.begin(); j != r.end(); ++j) {
-          const int m = matches.within(j, radius_m);
-          if (m < 0 || static_cast<std::size_t>(m) >= first_.size()) continue;
-          std::atomic_ref<int32_t> first(first_[m]), last(last_[m]);
-          int32_t f = first.load(std::memory_order_relaxed);
-          while (s < f && !first.compare_exchange_weak(f, s, std::memory_order_relaxed)) {
-          }
-          int32_t l = last.load(std::memory_order_relaxed);
-          while (s > l && !last.compare_exchange_weak(l, s, std::memory_order_relaxed)) {
-          }
-        }
-      });
+  // In parallel: a map point's first / last scan only move towards s. Every thread of this call
+  // that moves one writes the same value, s, so a plain atomic store is the atomic min / max
+  // (no compare-and-swap, whose locked instruction cost more than the rest of the loop): the
+  // windows do not depend on the threads' order, nor on the scans' order.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, matches.match.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t j = r.begin(); j != r.end(); ++j) {
+                        const int m = matches.within(j, radius_m);
+                        if (m < 0 || static_cast<std::size_t>(m) >= first_.size()) continue;
+                        std::atomic_ref<int32_t> first(first_[m]), last(last_[m]);
+                        if (s < first.load(std::memory_order_relaxed))
+                          first.store(s, std::memory_order_relaxed);
+                        if (s > last.load(std::memory_order_relaxed))
+                          last.store(s, std::memory_order_relaxed);
+                      }
+                    });
 }
 
 std::size_t dropShortLivedUnlabelled(const std::vector<Eigen::Vector3f>& map_points,

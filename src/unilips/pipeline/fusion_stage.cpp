@@ -119,9 +119,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   const bool judge_short_lived =
       config.short_lived.max_observations > 0 && map.observations.size() == map.points.size();
   std::optional<fusion::ObservationWindow> short_lived;
-  if (judge_short_lived) short_lived.emplace(map.points.size());
   const auto in_radius_m = static_cast<float>(config.iwu.correspondence_m);
-  {  // the IWU state is freed before Algorithm 1 and the outputs
+  {  // the IWU state is freed before the outputs
     // Accumulation (§3.3): label-count pairs and movable / non-movable counts per map point.
     // f_IWU reads the counts once, as its per-point confidence: the counts (4 bytes per map
     // point and 24 per voted one) are freed before its state is allocated.
@@ -140,11 +139,24 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
       iwu_s += secondsSince(t0);
     }
     releaseFreedMemory();  // the label counts
+
+    // Algorithm 1 over the map, before f_IWU (which reads the counts' confidences, not the
+    // labels; nothing before the short-lived rules reads the propagated labels). It walks a grid
+    // of its own, cells of the propagation radius: faster than reading the neighbours through
+    // M's index (whose 0.3 m cells hold several of the walk's, whose neighbours then need sorting
+    // into the walk's order), and its index is freed before the IWU state is allocated.
+    t0 = Clock::now();
+    if (r.has_semantics && config.accumulate && config.propagate)
+      r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
+    r.propagate_s = secondsSince(t0);
+    releaseFreedMemory();  // the walk's index
+
     t0 = Clock::now();
     iwu.emplace(map.points, index, std::move(confidences), config.iwu);
+    if (judge_short_lived) short_lived.emplace(map.points.size());
     iwu_s += secondsSince(t0);
 
-    // f_IWU over all scans -> M_refined (before Algorithm 1, which reads the labels only).
+    // f_IWU over all scans -> M_refined.
     t0 = Clock::now();
     for (std::size_t i = 0; i < n; ++i) {
       if (progress) progress("iwu", static_cast<int>(i), static_cast<int>(n));
@@ -158,12 +170,6 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     iwu_s += secondsSince(t0);
   }
   releaseFreedMemory();  // the IWU state
-
-  // Algorithm 1 over the map.
-  t0 = Clock::now();
-  if (r.has_semantics && config.accumulate && config.propagate)
-    r.map_labels = fusion::propagate(map.points, index, r.map_labels, config.propagation);
-  r.propagate_s = secondsSince(t0);
 
   // Ours: short-lived movable points leave M_refined (reads the propagated labels).
   t0 = Clock::now();

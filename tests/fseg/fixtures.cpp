@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <system_error>
+#include <vector>
 
 namespace unilips::fseg::fixtures {
 namespace fs = std::filesystem;
@@ -154,11 +156,24 @@ void saveTensor(const fs::path& path, const cv::Mat& mat) {
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
+namespace {
+// The folders tempDir made, removed when the test program ends.
+struct TempDirs {
+  std::vector<fs::path> made;
+  ~TempDirs() {
+    std::error_code ec;
+    for (const fs::path& p : made) fs::remove_all(p, ec);
+  }
+};
+}  // namespace
+
 fs::path tempDir(const std::string& name) {
+  static TempDirs dirs;
   const fs::path p =
       fs::temp_directory_path() / ("unilips_fseg_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
+  dirs.made.push_back(p);
   return p;
 }
 

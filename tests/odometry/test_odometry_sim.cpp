@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <system_error>
 
 #include "unilips/eval/odometry.hpp"
 #include "unilips/io/poses_file.hpp"
@@ -15,7 +16,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A 40-frame urban drive with a turn (seed 2), simulated once for all tests of this binary.
+// Removes a folder when the test program ends.
+struct Cleanup {
+  fs::path dir;
+  ~Cleanup() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+// A 40-frame urban drive with a turn (seed 2), simulated once for all tests of this binary and
+// removed at exit (the cleanup is made after the path, so it is destroyed before it).
 const fs::path& simulatedDrive() {
   static const fs::path dir = [] {
     const fs::path d = fs::temp_directory_path() / ("unilips_odo_" + std::to_string(::getpid()));
@@ -27,12 +38,9 @@ const fs::path& simulatedDrive() {
     sim::simulate(c, d);
     return d;
   }();
+  static const Cleanup cleanup{dir};
   return dir;
 }
-
-struct Cleanup {
-  ~Cleanup() { fs::remove_all(simulatedDrive()); }
-};
 
 eval::OdometryErrors runOn(bool use_imu) {
   const auto seq = io::openSequence(simulatedDrive());
@@ -48,7 +56,6 @@ eval::OdometryErrors runOn(bool use_imu) {
 }  // namespace
 
 TEST(OdometrySim, UrbanWithoutAndWithImu) {
-  static Cleanup cleanup;
   const auto no_imu = runOn(false);
   const auto imu = runOn(true);
   std::printf(

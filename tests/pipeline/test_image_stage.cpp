@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <system_error>
 #include <thread>
 
 #include "unilips/eval/semantic.hpp"
@@ -31,6 +32,17 @@ struct Drive {
   sim::SimConfig config;
 };
 
+// Removes a folder when the test program ends.
+struct Cleanup {
+  fs::path dir;
+  ~Cleanup() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+// Simulated once per test program, removed at exit (the cleanup is made after the drive, so it
+// is destroyed before it).
 const Drive& simulatedDrive() {
   static const Drive d = [] {
     Drive d;
@@ -41,6 +53,7 @@ const Drive& simulatedDrive() {
     sim::simulate(d.config, d.dir);
     return d;
   }();
+  static const Cleanup cleanup{d.dir};
   return d;
 }
 

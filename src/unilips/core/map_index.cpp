@@ -115,15 +115,23 @@ MapIndex::MapIndex(const std::vector<Eigen::Vector3f>& points, float cell_m, Use
   // Block slots hold the block's number in `begin`; its cells' ranges lie in block_cells_.
   for (std::size_t b = 0; b < block_keys.size(); ++b)
     insert(block_keys[b], static_cast<uint32_t>(b), 0);
-  block_cells_.assign(block_keys.size() * kBlockCells, Range{});
-  for (std::size_t c = 0; c < cell_key_.size(); ++c) {
-    const int64_t x = unpack(cell_key_[c], 0), y = unpack(cell_key_[c], 1),
-                  z = unpack(cell_key_[c], 2);
-    const auto b = static_cast<std::size_t>(
-        std::lower_bound(block_keys.begin(), block_keys.end(), blockKey(x, y, z)) -
-        block_keys.begin());
-    block_cells_[b * kBlockCells + localCell(x, y, z)] = {cell_begin_[c], cell_begin_[c + 1]};
-  }
+  // Empty ranges, then each cell fills its own entry: in parallel.
+  block_cells_.resize(block_keys.size() * kBlockCells);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, block_cells_.size(), 1 << 16),
+                    [&](const auto& r) {
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) block_cells_[k] = Range{};
+                    });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, cell_key_.size(), 1 << 14), [&](const auto& r) {
+        for (std::size_t c = r.begin(); c != r.end(); ++c) {
+          const int64_t x = unpack(cell_key_[c], 0), y = unpack(cell_key_[c], 1),
+                        z = unpack(cell_key_[c], 2);
+          const auto b = static_cast<std::size_t>(
+              std::lower_bound(block_keys.begin(), block_keys.end(), blockKey(x, y, z)) -
+              block_keys.begin());
+          block_cells_[b * kBlockCells + localCell(x, y, z)] = {cell_begin_[c], cell_begin_[c + 1]};
+        }
+      });
 }
 
 MapIndex::Range MapIndex::findCell(int64_t x, int64_t y, int64_t z, BlockMemo* memo) const {

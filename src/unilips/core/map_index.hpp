@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -82,7 +83,28 @@ class MapIndex {
 
  private:
   struct Range {
-    uint32_t begin = 0, end = 0;  // slots of a cell, empty when begin == end
+    uint32_t begin, end;  // slots of a cell, empty when begin == end; Range{} is empty
+  };
+  // Vectors whose resize leaves trivial elements uninitialised: the build writes every element
+  // in parallel (a zero-filling resize of the records and the block ranges, 16 and 512 bytes a
+  // point and a block, ran on one core, page faults included).
+  template <class T>
+  struct UninitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+      using other = UninitAllocator<U>;
+    };
+    UninitAllocator() = default;
+    template <class U>
+    UninitAllocator(const UninitAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
   };
   // Slot range of the cell at integer cell coordinates, empty when the cell is empty or out
   // of range.
@@ -123,7 +145,7 @@ class MapIndex {
       return (Eigen::Map<const Eigen::Vector3f>(&x) - p).squaredNorm();
     }
   };
-  std::vector<Packed> packed_;
+  std::vector<Packed, UninitAllocator<Packed>> packed_;
   std::vector<uint64_t> cell_key_;    // per cell: packed coordinates, ascending
   std::vector<uint32_t> cell_begin_;  // per cell: first slot; one extra entry = size()
   struct Slot {
@@ -135,7 +157,7 @@ class MapIndex {
   // share one table entry and a few cache lines.
   std::vector<Slot> table_;
   bool blocked_ = false;
-  std::vector<Range> block_cells_;
+  std::vector<Range, UninitAllocator<Range>> block_cells_;
   uint64_t table_mask_ = 0;
   // Occupied cell bounds (empty index: lo > hi).
   int64_t lo_[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi_[3] = {INT64_MIN, INT64_MIN, INT64_MIN};

@@ -32,8 +32,11 @@ std::vector<uint16_t> propagate(const std::vector<Eigen::Vector3f>& points,
 
 // The same labels, bit for bit, with the neighbours found by radius queries on `index`, a
 // MapIndex (Use::queries) built over `points`: no grid of its own (16 bytes per point less at
-// the peak, the caller's index being kept anyway). Cell by cell when index.cellSize() >= radius_m *
-// (1 + 1e-4) (the pipeline's 0.3 m index for r = 0.2 m); a radius query per point otherwise.
+// the peak, the caller's index being kept anyway), but slower: each cell's neighbours are sorted
+// into the walk's order (on the 1000-frame drive's map, 2.8 s against 2.3 s for the walk, its
+// grid built). The pipeline runs the walk, at a point of the fusion where its grid does not
+// raise the peak. Cell by cell when index.cellSize() >= radius_m * (1 + 1e-4) (a 0.3 m index
+// for r = 0.2 m); a radius query per point otherwise.
 // Throws std::invalid_argument as above, when index.size() != points.size() or a point lies
 // outside the r-cell grid's range (as the walk's own index would), and std::logic_error for a
 // Use::grid_walk index.

@@ -9,6 +9,7 @@
 #include <string>
 #include <system_error>
 
+#include "unilips/io/direct_file.hpp"
 #include "unilips/io/error.hpp"
 
 namespace unilips::io {
@@ -32,32 +33,33 @@ AtomicFileWriter::AtomicFileWriter(fs::path path)
     fs::create_directories(parent, ec);
     if (ec) fail(path_, {}, "cannot create folder " + parent.string() + ": " + ec.message());
   }
-  file_ = std::fopen(tmp_.c_str(), "wb");
-  if (file_ == nullptr) fail(path_, {}, std::strerror(errno));
+  file_ = std::make_unique<detail::DirectFileWriter>(tmp_);
+  if (const int e = file_->error()) {
+    file_.reset();
+    fail(path_, {}, std::strerror(e));
+  }
 }
 
 AtomicFileWriter::~AtomicFileWriter() {
-  if (file_ == nullptr) return;
-  std::fclose(file_);
+  if (!file_) return;
+  file_.reset();
   std::error_code ignored;
   fs::remove(tmp_, ignored);
 }
 
 void AtomicFileWriter::write(const void* data, std::size_t bytes) {
-  if (file_ == nullptr) throw std::logic_error(path_.string() + ": written after commit");
-  if (bytes == 0 || std::fwrite(data, 1, bytes, file_) == bytes) return;
-  const int write_errno = errno;
-  std::fclose(file_);
-  file_ = nullptr;
-  fail(path_, tmp_, std::strerror(write_errno));
+  if (!file_) throw std::logic_error(path_.string() + ": written after commit");
+  const int e = bytes == 0 ? 0 : file_->write(data, bytes);
+  if (e == 0) return;
+  file_.reset();
+  fail(path_, tmp_, std::strerror(e));
 }
 
 void AtomicFileWriter::commit() {
-  if (file_ == nullptr) throw std::logic_error(path_.string() + ": committed twice");
-  const bool closed = std::fclose(file_) == 0;  // fclose flushes
-  const int close_errno = errno;
-  file_ = nullptr;
-  if (!closed) fail(path_, tmp_, std::strerror(close_errno));
+  if (!file_) throw std::logic_error(path_.string() + ": committed twice");
+  const int e = file_->close();
+  file_.reset();
+  if (e != 0) fail(path_, tmp_, std::strerror(e));
   std::error_code ec;
   fs::rename(tmp_, path_, ec);
   if (ec) fail(path_, tmp_, "rename: " + ec.message());

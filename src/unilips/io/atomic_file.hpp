@@ -2,13 +2,18 @@
 // Atomic file writes: the bytes go to "<path>.tmp.<pid>" in the same folder, which is then
 // renamed over <path>. A reader never sees a half-written file under the final name, and a
 // failed write leaves nothing behind. Parent folders are created. No fsync: we guard against
-// crashes of our process, not of the machine.
+// crashes of our process, not of the machine. Files of 64 KiB and more bypass the page cache
+// where the file system allows it (detail::DirectFileWriter): a run's outputs are not read
+// back by the run, and caching them costs more than writing them.
 #include <cstddef>
-#include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string_view>
 
 namespace unilips::io {
+namespace detail {
+class DirectFileWriter;
+}
 
 // The same written a piece at a time (a file too big to assemble in memory first): nothing
 // appears under <path> until commit(); a writer destroyed uncommitted removes its temporary.
@@ -24,7 +29,7 @@ class AtomicFileWriter {
 
  private:
   std::filesystem::path path_, tmp_;
-  std::FILE* file_ = nullptr;
+  std::unique_ptr<detail::DirectFileWriter> file_;
 };
 
 // Throws std::runtime_error naming <path> when the folder cannot be created or the write or

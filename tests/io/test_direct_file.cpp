@@ -70,8 +70,8 @@ bool takesDirect(const fs::path& dir) {
 TEST(DirectFile, EverySizeAndPieceSizeGivesTheExactBytes) {
   TempDir tmp;
   const std::size_t sizes[] = {
-      0,     1,     4095,           4096,     4097,         65535,
-      65536, 65537, (1u << 20) - 1, 1u << 20, 1u << 20 | 1, 3u << 20 | 1234};
+      0,      1,      4095,   4096,           4097,     65535,        65536,          65537,
+      262143, 262144, 262145, (1u << 20) - 1, 1u << 20, 1u << 20 | 1, 3u << 20 | 1234};
   const std::size_t pieces[] = {1, 3000, 70000, 5u << 20};
   unsigned seed = 1;
   for (std::size_t size : sizes)

@@ -2,7 +2,7 @@
 // Atomic file writes: the bytes go to "<path>.tmp.<pid>" in the same folder, which is then
 // renamed over <path>. A reader never sees a half-written file under the final name, and a
 // failed write leaves nothing behind. Parent folders are created. No fsync: we guard against
-// crashes of our process, not of the machine. Files of 64 KiB and more bypass the page cache
+// crashes of our process, not of the machine. Files of 256 KiB and more bypass the page cache
 // where the file system allows it (detail::DirectFileWriter): a run's outputs are not read
 // back by the run, and caching them costs more than writing them.
 #include <cstddef>

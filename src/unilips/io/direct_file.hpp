@@ -13,9 +13,11 @@ namespace unilips::io::detail {
 
 class DirectFileWriter {
  public:
-  // Files that end smaller than this go through the page cache (a direct write waits for the
-  // device, which costs more than it saves for a few pages), bytes.
-  static constexpr std::size_t kMinDirectBytes = std::size_t{64} << 10;
+  // Files that end smaller than this go through the page cache, bytes: a direct write waits
+  // for the device, and the smaller files (a frame's depth map, about 200 KB) are written from
+  // the frames' compute tasks, where that wait would hold a core (on a slow disk, for longer
+  // than the page faults it saves).
+  static constexpr std::size_t kMinDirectBytes = std::size_t{256} << 10;
 
   // Creates (truncates) `path` for writing, with O_DIRECT when the file system takes it.
   // Returns without throwing; error() then holds the errno of a failed open.

@@ -45,6 +45,29 @@ TEST(Writers, KittiBinRoundTrip) {
   EXPECT_FALSE(back.hasTime());
 }
 
+TEST(Writers, KittiBinFromPointsAndIntensitiesAcrossChunks) {
+  TempDir tmp;
+  // More points than one chunk of the writer (4096), and not a whole number of chunks.
+  std::vector<Eigen::Vector3f> xyz;
+  std::vector<float> intensity;
+  for (int i = 0; i < 10001; ++i) {
+    xyz.emplace_back(0.5f * i, -1.25f * i, 3e-3f * i);
+    intensity.push_back(static_cast<float>(i % 97) / 97.f);
+  }
+  writeKittiBin(tmp / "with.bin", xyz, intensity);
+  EXPECT_EQ(fs::file_size(tmp / "with.bin"), 16u * 10001);
+  const core::PointCloud with = readKittiBin(tmp / "with.bin");
+  EXPECT_EQ(with.xyz, xyz);
+  EXPECT_EQ(with.intensity, intensity);
+  writeKittiBin(tmp / "without.bin", xyz, {});
+  const core::PointCloud without = readKittiBin(tmp / "without.bin");
+  EXPECT_EQ(without.xyz, xyz);
+  EXPECT_EQ(without.intensity, std::vector<float>(xyz.size(), 0.f));
+  intensity.pop_back();
+  EXPECT_THROW(writeKittiBin(tmp / "bad.bin", xyz, intensity), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(tmp / "bad.bin"));
+}
+
 TEST(Writers, PosesRoundTripTo1e9) {
   TempDir tmp;
   std::vector<Eigen::Isometry3d> poses;

@@ -1,5 +1,6 @@
 #include "unilips/io/kitti_bin.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -57,18 +58,33 @@ core::PointCloud readKittiBin(const fs::path& path) {
 }
 
 void writeKittiBin(const fs::path& path, const core::PointCloud& cloud) {
-  const bool has_intensity = cloud.intensity.size() == cloud.size();
-  if (!cloud.intensity.empty() && !has_intensity) {
+  if (!cloud.intensity.empty() && cloud.intensity.size() != cloud.size()) {
     throw std::invalid_argument(path.string() + ": intensity size does not match xyz size");
   }
-  std::vector<float> out(4 * cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    out[4 * i + 0] = cloud.xyz[i].x();
-    out[4 * i + 1] = cloud.xyz[i].y();
-    out[4 * i + 2] = cloud.xyz[i].z();
-    out[4 * i + 3] = has_intensity ? cloud.intensity[i] : 0.0f;
+  writeKittiBin(path, cloud.xyz, cloud.intensity);
+}
+
+void writeKittiBin(const fs::path& path, std::span<const Eigen::Vector3f> xyz,
+                   std::span<const float> intensity) {
+  const bool has_intensity = intensity.size() == xyz.size();
+  if (!intensity.empty() && !has_intensity) {
+    throw std::invalid_argument(path.string() + ": intensity size does not match xyz size");
   }
-  writeFileAtomic(path, out.data(), out.size() * sizeof(float));
+  constexpr std::size_t kChunk = 4096;  // points per write (64 KB)
+  std::vector<float> out(4 * std::min(kChunk, xyz.size()));
+  AtomicFileWriter file(path);
+  for (std::size_t first = 0; first < xyz.size(); first += kChunk) {
+    const std::size_t n = std::min(kChunk, xyz.size() - first);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector3f& p = xyz[first + k];
+      out[4 * k + 0] = p.x();
+      out[4 * k + 1] = p.y();
+      out[4 * k + 2] = p.z();
+      out[4 * k + 3] = has_intensity ? intensity[first + k] : 0.0f;
+    }
+    file.write(out.data(), 4 * n * sizeof(float));
+  }
+  file.commit();
 }
 
 }  // namespace unilips::io

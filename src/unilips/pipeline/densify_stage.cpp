@@ -166,12 +166,8 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     densify::densifyFrame(tiles, poses[i], *scan, intensity, labels.get(i), objects, frame_config,
                           buffers->work, d);
     const std::string name = seq.frameName(i);
-    if (config.write_scans) {
-      core::PointCloud cloud;
-      cloud.xyz = d.points;
-      cloud.intensity = d.intensity;
-      io::writeKittiBin(out / "dense" / "velodyne" / (name + ".bin"), cloud);
-    }
+    if (config.write_scans)
+      io::writeKittiBin(out / "dense" / "velodyne" / (name + ".bin"), d.points, d.intensity);
     for (std::size_t c = 0; c < cameras.size(); ++c) {
       core::Camera camera = cameras[c];  // as of the exposure: T_cam_lidar * T_exposure_scan
       if (config.compensate_ego_motion)

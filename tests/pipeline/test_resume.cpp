@@ -144,3 +144,44 @@ TEST_F(Resume, AStageWhoseFilesCannotBeWrittenFailsTheRunAndRunsAgain) {
   unilips::test::expectSameOutputs(tempPath("whole"), out);
   fs::remove_all(out);
 }
+
+// The dense scans are written on a thread of their own while later frames compute: one that
+// cannot be written fails the run with its file named, and the next run does the densify stage
+// again, to the same dense scans as a run that never failed.
+TEST_F(Resume, ADenseScanThatCannotBeWrittenFailsTheRunAndRunsAgain) {
+  const fs::path out = tempPath("dense_unwritable");
+  const fs::path partial = out.string() + ".partial";
+  const fs::path blocked = partial / "dense" / "velodyne" / "0000000008.bin";
+  pipeline::RunConfig run;  // dense scans written (the default)
+  // Once the densify stage has finished two frames, a folder takes the place of frame 8's scan.
+  const auto block = [&](const std::string& stage, int done, int) {
+    if (stage == "densify" && done == 2) fs::create_directories(blocked / "in_the_way");
+  };
+  try {
+    pipeline::runPipeline(tempPath("drive"), out, run, block);
+    FAIL() << "the run went on without frame 8's dense scan";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(blocked.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(partial / "state" / "densify.bin"));
+  EXPECT_TRUE(fs::exists(partial / "state" / "boxes.bin"));  // the stages before are kept
+  fs::remove_all(blocked);
+  const auto again = pipeline::runPipeline(tempPath("drive"), out, run);
+  EXPECT_EQ(again.stages_run, std::vector<std::string>{"densify"});
+  const fs::path clean = tempPath("dense_clean");
+  pipeline::runPipeline(tempPath("drive"), clean, run);
+  std::size_t scans = 0;
+  for (const auto& e : fs::directory_iterator(clean / "dense" / "velodyne")) {
+    const fs::path mine = out / "dense" / "velodyne" / e.path().filename();
+    ASSERT_TRUE(fs::is_regular_file(mine)) << mine;
+    std::ifstream a(e.path(), std::ios::binary), b(mine, std::ios::binary);
+    EXPECT_TRUE(
+        std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b), {}))
+        << mine;
+    ++scans;
+  }
+  EXPECT_EQ(scans, 12u);
+  fs::remove_all(out);
+  fs::remove_all(clean);
+}

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to run.cpp.
+// Internal to the pipeline (run.cpp, densify_stage.cpp).
 #include <future>
 #include <utility>
 
@@ -7,8 +7,9 @@ namespace unilips::pipeline {
 
 // A stage's output files and checkpoint, written on a thread of their own while the next stage
 // computes: the files are the slow, single-threaded end of each stage (2.6 s of a 1000-frame
-// run). Holds one write at a time: start() and wait() first finish the one before, and wait()
-// rethrows its error. The written results must not change until then.
+// run); and the dense scans, one frame at a time. Holds one write at a time: start() and wait()
+// first finish the one before, and wait() rethrows its error. The written results must not change
+// until then.
 class BackgroundWrite {
  public:
   template <class F>

@@ -14,6 +14,7 @@
 #include "unilips/io/image_png.hpp"
 #include "unilips/io/kitti_bin.hpp"
 #include "unilips/outputs/densify/depth_map.hpp"
+#include "unilips/pipeline/background_write.hpp"
 #include "unilips/pipeline/frame_stream.hpp"
 #include "unilips/pipeline/image_stage.hpp"
 #include "unilips/pipeline/memory.hpp"
@@ -147,6 +148,8 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
   eval::DensityAccumulator density(config.bin_edges_m);
   const std::size_t n = scans.size();
   BufferPool pool;
+  BackgroundWrite scan_write;  // declared after the pool: its destructor waits for the write
+  std::mutex scan_write_mutex;
   densify::DenseFrameConfig frame_config = config.frame;
   frame_config.points_only = !config.write_scans;  // intensities and labels go only to the scans
   const auto frame = [&](std::size_t i, FrameProducts& p) {
@@ -166,8 +169,6 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     densify::densifyFrame(tiles, poses[i], *scan, intensity, labels.get(i), objects, frame_config,
                           buffers->work, d);
     const std::string name = seq.frameName(i);
-    if (config.write_scans)
-      io::writeKittiBin(out / "dense" / "velodyne" / (name + ".bin"), d.points, d.intensity);
     for (std::size_t c = 0; c < cameras.size(); ++c) {
       core::Camera camera = cameras[c];  // as of the exposure: T_cam_lidar * T_exposure_scan
       if (config.compensate_ego_motion)
@@ -187,7 +188,20 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     p.raw_points = scan->size();
     p.density = eval::DensityAccumulator(config.bin_edges_m);
     p.density.addPoints(d.points, *scan);
-    pool.giveBack(std::move(buffers));
+    if (!config.write_scans) {
+      pool.giveBack(std::move(buffers));
+      return;
+    }
+    // The dense scan goes to disk on a thread of its own, its buffers back to the pool after:
+    // the write waits for the device (past the page cache, about 8 ms for a 17 MB frame), which
+    // would hold one of the frames' cores. One write at a time; a failed one is rethrown here
+    // by the next frame, or at the end of the stage.
+    const std::lock_guard<std::mutex> lock(scan_write_mutex);
+    scan_write.start([&pool, b = std::move(buffers),
+                      path = out / "dense" / "velodyne" / (name + ".bin")]() mutable {
+      io::writeKittiBin(path, b->frame.points, b->frame.intensity);
+      pool.giveBack(std::move(b));
+    });
   };
   // Frames stream through a pipeline (frame_stream.hpp), their scores added in frame order
   // (deterministic).
@@ -209,6 +223,7 @@ DensifyStageResult runDensify(const io::Sequence& seq, const core::ScanSource& s
     if (progress) progress("densify", static_cast<int>(i + 1), static_cast<int>(n));
   };
   streamFrames(n, kInFlight, makeFrame, addFrame);
+  scan_write.wait();
   if (progress) progress("densify", static_cast<int>(n), static_cast<int>(n));
   r.density_ratio = density.ratio();
   std::size_t dense_all = 0, raw_all = 0;

@@ -2,7 +2,9 @@
 // pieces; large files leave nothing in the page cache where the file system takes O_DIRECT, and
 // a file system that refuses it (tmpfs) gets the same bytes through the cache.
 #include <fcntl.h>
+#include <linux/magic.h>
 #include <sys/mman.h>
+#include <sys/vfs.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -88,9 +90,17 @@ TEST(DirectFile, EverySizeAndPieceSizeGivesTheExactBytes) {
     }
 }
 
+// Whether the folder lies on a file system kept in memory (tmpfs, ramfs): there every page of a
+// file is resident, direct writes included.
+bool inMemory(const fs::path& dir) {
+  struct statfs s {};
+  return ::statfs(dir.c_str(), &s) == 0 && (s.f_type == TMPFS_MAGIC || s.f_type == RAMFS_MAGIC);
+}
+
 TEST(DirectFile, LargeFilesBypassThePageCacheSmallOnesDoNot) {
   TempDir tmp;
   if (!takesDirect(tmp.path())) GTEST_SKIP() << tmp.path() << " does not take O_DIRECT";
+  if (inMemory(tmp.path())) GTEST_SKIP() << tmp.path() << " is a file system in memory";
   const std::string large = randomBytes((2u << 20) + 777, 7);
   {
     DirectFileWriter w(tmp / "large");

@@ -171,16 +171,10 @@ TEST_F(Resume, ADenseScanThatCannotBeWrittenFailsTheRunAndRunsAgain) {
   EXPECT_EQ(again.stages_run, std::vector<std::string>{"densify"});
   const fs::path clean = tempPath("dense_clean");
   pipeline::runPipeline(tempPath("drive"), clean, run);
+  unilips::test::expectSameOutputs(clean, out);  // the dense scans included
   std::size_t scans = 0;
-  for (const auto& e : fs::directory_iterator(clean / "dense" / "velodyne")) {
-    const fs::path mine = out / "dense" / "velodyne" / e.path().filename();
-    ASSERT_TRUE(fs::is_regular_file(mine)) << mine;
-    std::ifstream a(e.path(), std::ios::binary), b(mine, std::ios::binary);
-    EXPECT_TRUE(
-        std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b), {}))
-        << mine;
-    ++scans;
-  }
+  for (const auto& e : fs::directory_iterator(out / "dense" / "velodyne"))
+    scans += e.is_regular_file() ? 1 : 0;
   EXPECT_EQ(scans, 12u);
   fs::remove_all(out);
   fs::remove_all(clean);

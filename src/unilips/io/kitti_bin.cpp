@@ -58,9 +58,6 @@ core::PointCloud readKittiBin(const fs::path& path) {
 }
 
 void writeKittiBin(const fs::path& path, const core::PointCloud& cloud) {
-  if (!cloud.intensity.empty() && cloud.intensity.size() != cloud.size()) {
-    throw std::invalid_argument(path.string() + ": intensity size does not match xyz size");
-  }
   writeKittiBin(path, cloud.xyz, cloud.intensity);
 }
 

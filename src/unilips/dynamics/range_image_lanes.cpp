@@ -22,9 +22,10 @@ namespace {
 using core::detail::atan2Lanes;
 using core::detail::kPi;
 
-// The pixel of each point, -1 outside the image. An AVX2 copy (8 lanes) is picked at load time
-// where the CPU has it: the same operations on wider registers (no fused multiply-add).
-UNILIPS_AVX2_CLONES void pixelLanes(const RangeImage& img, const float* px, const float* py,
+// The pixel of each point, -1 outside the image. AVX2 and AVX-512 copies (8 and 16 lanes) are
+// picked at load time where the CPU has them: the same operations on wider registers (no fused
+// multiply-add: core/simd_clones.hpp).
+UNILIPS_SIMD_CLONES void pixelLanes(const RangeImage& img, const float* px, const float* py,
                                     const float* pz, std::size_t m, int32_t* pixel) {
   const float rows_f = static_cast<float>(img.rows), el_min = img.el_min_rad, res = img.res_rad;
   const int cols = img.cols;
@@ -41,7 +42,7 @@ UNILIPS_AVX2_CLONES void pixelLanes(const RangeImage& img, const float* px, cons
 
 // buildRangeImage's angles: the squared range as Eigen's squaredNorm() sums it for a 3-vector,
 // x^2 + (y^2 + z^2), and the elevation and column as at() computes them.
-UNILIPS_AVX2_CLONES void angleLanes(const float* px, const float* py, const float* pz,
+UNILIPS_SIMD_CLONES void angleLanes(const float* px, const float* py, const float* pz,
                                     std::size_t m, float res, int cols, float* r_sq, float* el,
                                     int32_t* col) {
   for (std::size_t i = 0; i < m; ++i) {
@@ -52,7 +53,7 @@ UNILIPS_AVX2_CLONES void angleLanes(const float* px, const float* py, const floa
   }
 }
 
-UNILIPS_AVX2_CLONES void rowLanes(const float* el, std::size_t n, float el_min, float res, int rows,
+UNILIPS_SIMD_CLONES void rowLanes(const float* el, std::size_t n, float el_min, float res, int rows,
                                   int32_t* row) {
   for (std::size_t i = 0; i < n; ++i) {
     // Below el_min (or NaN) t is not >= 0; int() of it would be undefined.

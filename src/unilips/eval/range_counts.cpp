@@ -1,8 +1,9 @@
 // countRanges: the density metric's pass over every dense point (76 M on the 100-frame drive).
 // This file is compiled with -fno-math-errno and -fno-trapping-math (CMakeLists.txt), which
-// change no result but let the range and count loops vectorise; an AVX2 copy is picked at load
-// time where the CPU has it (no fused multiply-add: the same roundings). The range is computed
-// as Eigen's norm() computes it, sqrt((x^2 + y^2) + z^2) in double (test: DepthMetrics.*).
+// change no result but let the range and count loops vectorise; AVX2 and AVX-512 copies are
+// picked at load time where the CPU has them (no fused multiply-add: the same roundings). The range
+// is computed as Eigen's norm() computes it, sqrt((x^2 + y^2) + z^2) in double (test:
+// DepthMetrics.*).
 #include "unilips/eval/range_counts.hpp"
 
 #include <algorithm>
@@ -13,7 +14,7 @@
 namespace unilips::eval::detail {
 namespace {
 
-UNILIPS_AVX2_CLONES void rangesOf(const Eigen::Vector3f* p, std::size_t n, double* out) {
+UNILIPS_SIMD_CLONES void rangesOf(const Eigen::Vector3f* p, std::size_t n, double* out) {
   for (std::size_t i = 0; i < n; ++i) {
     const double x = p[i].x(), y = p[i].y(), z = p[i].z();
     out[i] = std::sqrt(x * x + y * y + z * z);
@@ -21,14 +22,14 @@ UNILIPS_AVX2_CLONES void rangesOf(const Eigen::Vector3f* p, std::size_t n, doubl
 }
 
 // How many of r[0, n) are >= e (NaN is not).
-UNILIPS_AVX2_CLONES std::size_t countAtLeast(const double* r, std::size_t n, double e) {
+UNILIPS_SIMD_CLONES std::size_t countAtLeast(const double* r, std::size_t n, double e) {
   std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i) count += r[i] >= e ? 1 : 0;
   return count;
 }
 
 // at_least[i] += 1 where v[i] >= e (NaN is not).
-UNILIPS_AVX2_CLONES void addAtLeast(const double* v, std::size_t n, double e, int32_t* at_least) {
+UNILIPS_SIMD_CLONES void addAtLeast(const double* v, std::size_t n, double e, int32_t* at_least) {
   for (std::size_t i = 0; i < n; ++i) at_least[i] += v[i] >= e ? 1 : 0;
 }
 

@@ -15,8 +15,9 @@ namespace {
 using core::detail::atan2Lanes;
 using core::detail::kPi;
 
-// An AVX2 copy (8 lanes) is picked at load time where the CPU has it (no fused multiply-add).
-UNILIPS_AVX2_CLONES void timeLanes(const float* x, const float* y, std::size_t n, float scale,
+// AVX2 and AVX-512 copies (8 and 16 lanes) are picked at load time where the CPU has them (no
+// fused multiply-add: core/simd_clones.hpp).
+UNILIPS_SIMD_CLONES void timeLanes(const float* x, const float* y, std::size_t n, float scale,
                                    float duration, float* t) {
   for (std::size_t i = 0; i < n; ++i)
     t[i] = std::clamp((kPi - atan2Lanes(y[i], x[i])) * scale, 0.0f, duration);

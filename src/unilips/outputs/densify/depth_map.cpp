@@ -14,10 +14,10 @@ namespace {
 
 // The float pre-test of projectDepth over points[0, n): 1 where a point may land in the image
 // (in front of the camera, inside it with a pixel to spare), 0 where it surely does not. A loop
-// that vectorises (this file is compiled with -fno-trapping-math, CMakeLists.txt), with an AVX2
-// copy picked at load time; its roundings differ from the double projection's by far less than
-// the margins, so it keeps every point that one keeps.
-UNILIPS_AVX2_CLONES void mayLand(const Eigen::Vector3f* points, std::size_t n,
+// that vectorises (this file is compiled with -fno-trapping-math, CMakeLists.txt), with AVX2
+// and AVX-512 copies picked at load time; its roundings differ from the double projection's by far
+// less than the margins, so it keeps every point that one keeps.
+UNILIPS_SIMD_CLONES void mayLand(const Eigen::Vector3f* points, std::size_t n,
                                  const Eigen::Matrix<float, 3, 4>& M, float min_depth, float width,
                                  float height, uint8_t* out) {
   const float m00 = M(0, 0), m01 = M(0, 1), m02 = M(0, 2), m03 = M(0, 3);

@@ -3,9 +3,9 @@
 // need not set errno. The expressions are those of gather() in the order Eigen evaluates them:
 // its 3 x 3 product takes rows 0 and 1 as one packet, (R(i,0) d0 + R(i,1) d1) + R(i,2) d2, and
 // row 2 alone, R(2,0) d0 + (R(2,1) d1 + R(2,2) d2); |d|^2 is (d0^2 + d1^2) + d2^2 and the float
-// norm sqrt(q0^2 + (q1^2 + q2^2)). AVX2 brings no fused multiply-add, so the AVX2 copy rounds as
-// the portable one does. The test (SensorLanes.*) checks every result against Eigen's, to the
-// bit, so a change of Eigen's order would show there.
+// norm sqrt(q0^2 + (q1^2 + q2^2)). The AVX2 and AVX-512 copies fuse no multiply-add
+// (core/simd_clones.hpp), so they round as the portable one does. The test (SensorLanes.*) checks
+// every result against Eigen's, to the bit, so a change of Eigen's order would show there.
 #include "unilips/outputs/densify/sensor_lanes.hpp"
 
 #include <algorithm>
@@ -16,7 +16,7 @@
 namespace unilips::densify::detail {
 namespace {
 
-UNILIPS_AVX2_CLONES void sensorLanes(const SensorFrame& f, const float* __restrict x,
+UNILIPS_SIMD_CLONES void sensorLanes(const SensorFrame& f, const float* __restrict x,
                                      const float* __restrict y, const float* __restrict z,
                                      std::size_t n, float* __restrict qx, float* __restrict qy,
                                      float* __restrict qz, float* __restrict range_m,

@@ -33,10 +33,10 @@ inline float tame(float v) {
   return v >= -1e6f && v <= 1e6f ? v : 0.f;
 }
 
-// An AVX2 copy (8 lanes) is picked at load time where the CPU has it: the same operations on
-// wider registers, so the same bins (AVX2 brings no fused multiply-add, which would round
-// differently).
-UNILIPS_AVX2_CLONES void binLanes(const BinGrid& g, const float* x, const float* y, const float* z,
+// AVX2 and AVX-512 copies (8 and 16 lanes) are picked at load time where the CPU has them: the
+// same operations on wider registers, so the same bins (no fused multiply-add, which would
+// round differently: core/simd_clones.hpp).
+UNILIPS_SIMD_CLONES void binLanes(const BinGrid& g, const float* x, const float* y, const float* z,
                                   std::size_t n, uint32_t* out) {
   const int cols = g.cols, rows = g.rows;
   const float cols_per_rad = g.cols_per_rad, rows_per_rad = g.rows_per_rad;

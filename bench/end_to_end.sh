@@ -6,6 +6,9 @@
 #   bench/end_to_end.sh [FRAMES] [DRIVE] [extra `unilips run` options...]
 # The dense scans are not written (densify.write_scans: false, 12 MB per frame of disk traffic);
 # pass a --config to change that. Ground-truth scoring is part of each stage's time.
+# REPEAT=N runs it N times in a row (default 1) and prints each run's wall time, frames/s and peak,
+# then the median and range (this machine's speed drifts by 20-30 % from minute to minute); the
+# stage table is the last run's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 frames=${1:-100}
@@ -19,22 +22,43 @@ if [ -z "$drive" ]; then
   [ -d "$drive" ] || "$U" simulate --frames "$frames" --seed 1 --out "$drive" > /dev/null 2>&1
 fi
 printf 'densify:\n  write_scans: false\n' > "$work/config.yaml"
-# The previous run's folder goes first: with it in place, `--overwrite` would delete it at the
-# end of the timed run (300 MB of files per 100 frames), which is not the pipeline's work.
-rm -rf "$work/run"
-/usr/bin/time -v "$U" run --input "$drive" --out "$work/run" --overwrite --config "$work/config.yaml" "$@" \
-  > "$work/stdout.txt" 2> "$work/time.txt"
-python3 - "$work" <<'PY'
+repeat=${REPEAT:-1}
+for ((k = 1; k <= repeat; ++k)); do
+  # The previous run's folder goes first: with it in place, `--overwrite` would delete it at the
+  # end of the timed run (300 MB of files per 100 frames), which is not the pipeline's work.
+  rm -rf "$work/run"
+  /usr/bin/time -v "$U" run --input "$drive" --out "$work/run" --overwrite --config "$work/config.yaml" "$@" \
+    > "$work/stdout.txt" 2> "$work/time.txt"
+  python3 - "$work" "$k" <<'PY'
 import json, re, sys
-work = sys.argv[1]
-m = json.load(open(f"{work}/run/metrics.json"))
+work, k = sys.argv[1], int(sys.argv[2])
 t = open(f"{work}/time.txt").read()
 wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", t).group(1)
 parts = [float(p) for p in wall.split(":")]
 wall_s = parts[-1] + 60 * parts[-2] + (3600 * parts[-3] if len(parts) > 2 else 0)
 rss_mb = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1)) / 1024
 frames = len(open(f"{work}/run/poses/odometry.txt").readlines())
-print(f"{frames} frames: wall {wall_s:.1f} s = {frames / wall_s:.2f} frames/s, peak RSS {rss_mb:.0f} MB")
+mode = "w" if k == 1 else "a"
+with open(f"{work}/runs.txt", mode) as f:
+    f.write(f"{frames} {wall_s} {rss_mb}\n")
+PY
+done
+python3 - "$work" <<'PY'
+import json, statistics, sys
+work = sys.argv[1]
+runs = [l.split() for l in open(f"{work}/runs.txt")]
+frames = int(runs[0][0])
+walls = [float(r[1]) for r in runs]
+peaks = [float(r[2]) for r in runs]
+for i, (w, p) in enumerate(zip(walls, peaks), 1):
+    print(f"{frames} frames: wall {w:.1f} s = {frames / w:.2f} frames/s, peak RSS {p:.0f} MB"
+          + (f" (run {i} of {len(runs)})" if len(runs) > 1 else ""))
+if len(runs) > 1:
+    med = statistics.median(walls)
+    print(f"median of {len(runs)}: wall {med:.1f} s = {frames / med:.2f} frames/s "
+          f"(range {frames / max(walls):.2f}-{frames / min(walls):.2f}), "
+          f"peak RSS {statistics.median(peaks):.0f} MB (range {min(peaks):.0f}-{max(peaks):.0f})")
+m = json.load(open(f"{work}/run/metrics.json"))
 order = ["odometry", "mos_init", "mapping", "static_map", "lifting", "fusion", "accumulation",
          "propagation", "iwu", "boxes", "densify"]
 for stage in order:

@@ -27,8 +27,8 @@ for ((k = 1; k <= repeat; ++k)); do
   # The previous run's folder goes first: with it in place, `--overwrite` would delete it at the
   # end of the timed run (300 MB of files per 100 frames), which is not the pipeline's work.
   rm -rf "$work/run"
-  /usr/bin/time -v "$U" run --input "$drive" --out "$work/run" --overwrite --config "$work/config.yaml" "$@" \
-    > "$work/stdout.txt" 2> "$work/time.txt"
+  /usr/bin/time -v "$U" run --input "$drive" --out "$work/run" --overwrite \
+    --config "$work/config.yaml" "$@" > "$work/stdout.txt" 2> "$work/time.txt"
   python3 - "$work" "$k" <<'PY'
 import json, re, sys
 work, k = sys.argv[1], int(sys.argv[2])

@@ -6,6 +6,9 @@ function(unilips_module name)
   target_include_directories(unilips_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(unilips_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   unilips_warnings(unilips_${name})
+  # No fused multiply-adds formed from separate ones: the SIMD copies of core/simd_clones.hpp
+  # for CPUs with FMA (AVX-512) then round as the portable build does, which has no FMA to use.
+  target_compile_options(unilips_${name} PRIVATE -ffp-contract=off)
 endfunction()
 
 function(unilips_warnings target)

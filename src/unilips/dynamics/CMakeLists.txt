@@ -2,7 +2,6 @@ unilips_module(dynamics
   SOURCES cluster.cpp mos.cpp range_image.cpp range_image_lanes.cpp
   DEPS unilips::core
   PRIVATE_DEPS TBB::tbb)
-# No result changes; lets RangeImage::atMany's loop vectorise (see the file); -ffp-contract=off
-# keeps the AVX-512 copy from fusing multiply-adds (core/simd_clones.hpp).
+# No result changes; lets RangeImage::atMany's loop vectorise (see the file).
 set_source_files_properties(range_image_lanes.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+                            "-fno-math-errno;-fno-trapping-math")

@@ -6,7 +6,6 @@ unilips_module(io
           timestamps.cpp boxes_file.cpp png_encode.cpp png_decode.cpp png_inflate.cpp sweep_times.cpp
   DEPS unilips::core opencv::core
   PRIVATE_DEPS fmt::fmt spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json libdeflate::libdeflate PNG::PNG)
-# No result changes; lets sweepPointTimes's loop vectorise (see the file); -ffp-contract=off keeps
-# the AVX-512 copy from fusing multiply-adds (core/simd_clones.hpp).
+# No result changes; lets sweepPointTimes's loop vectorise (see the file).
 set_source_files_properties(sweep_times.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+                            "-fno-math-errno;-fno-trapping-math")

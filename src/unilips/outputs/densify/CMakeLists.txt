@@ -5,15 +5,12 @@ unilips_module(densify
           seen_through.cpp spherical_bins.cpp sensor_lanes.cpp block_bins.cpp
   DEPS unilips::core opencv::core
   PRIVATE_DEPS TBB::tbb opencv::imgproc)
-# No result changes; lets BinGrid::binsOf's loop vectorise (see the file); -ffp-contract=off keeps
-# the AVX-512 copy from fusing multiply-adds (core/simd_clones.hpp).
+# No result changes; lets BinGrid::binsOf's loop vectorise (see the file).
 set_source_files_properties(spherical_bins.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
-# No result changes; lets projectDepth's float pre-test vectorise (see the file); -ffp-contract=off
-# keeps the AVX-512 copy from fusing multiply-adds (core/simd_clones.hpp).
+                            "-fno-math-errno;-fno-trapping-math")
+# No result changes; lets projectDepth's float pre-test vectorise (see the file).
 set_source_files_properties(depth_map.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-trapping-math;-ffp-contract=off")
-# No result changes; lets detail::toSensor's loop vectorise (see the file); -ffp-contract=off keeps
-# the AVX-512 copy from fusing multiply-adds (core/simd_clones.hpp).
+                            "-fno-trapping-math")
+# No result changes; lets detail::toSensor's loop vectorise (see the file).
 set_source_files_properties(sensor_lanes.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+                            "-fno-math-errno;-fno-trapping-math")

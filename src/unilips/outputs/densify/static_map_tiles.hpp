@@ -36,18 +36,19 @@ CulledCrop cullCrop(MapCrop crop, const std::vector<Eigen::Vector3f>& occluders_
 class StaticMapTiles {
  public:
   // labels: one per point, or empty (then every label is 0). tile_m: tile side, m; block_m:
-  // block side inside a tile, m. Throws std::invalid_argument on a size mismatch, tile_m or
-  // block_m <= 0 or more than 2^32 - 1 points.
+  // block side inside a tile, m (5 m: the culled crop of a 1000-frame drive 11-13 % faster than
+  // with 2 m blocks, the same points; BENCHMARK.md). Throws std::invalid_argument on a size
+  // mismatch, tile_m or block_m <= 0 or more than 2^32 - 1 points.
   explicit StaticMapTiles(std::vector<Eigen::Vector3f> points_world,
                           std::vector<uint16_t> labels = {}, double tile_m = 25.0,
-                          double block_m = 2.0);
+                          double block_m = 5.0);
   // The map of the points flagged in keep (one flag per point, nonzero = in the map; empty:
   // every point), without a copy of them: the same tiles, blocks and crops as the map of the
   // kept points alone, except that MapCrop::indices count in points_world. Throws as above, and
   // on a keep of another size.
   StaticMapTiles(const std::vector<Eigen::Vector3f>& points_world,
                  const std::vector<uint16_t>& labels, const std::vector<uint8_t>& keep,
-                 double tile_m = 25.0, double block_m = 2.0);
+                 double tile_m = 25.0, double block_m = 5.0);
 
   // The map points p with |p - t| <= max_range_m (3D Euclidean, t = the sensor position in the
   // world), in the sensor frame, ordered by tile, then block, then original index. The selection

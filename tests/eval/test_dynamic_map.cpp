@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -63,6 +64,42 @@ TEST(DynamicMapScorer, PartsAddUpToTheWholeScore) {
   EXPECT_DOUBLE_EQ(statics.da_pct, 100.0);  // no dynamic points: the empty-class rule
   EXPECT_THROW(scorer.add({gt.points[0]}, {}, parts), std::invalid_argument);
   EXPECT_THROW(unilips::eval::DynamicMapScorer(out, -1.0), std::invalid_argument);
+}
+
+// Against a brute-force count on a random map: a ground-truth point is kept when some map point
+// lies within min_dis_m ((p - q).squaredNorm() <= min_dis_m^2, in float), including points set
+// exactly at the threshold along an axis and points in the cells around their own.
+TEST(DynamicMapScorer, EqualsBruteForce) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> coordinate(-3.f, 3.f), step(-0.08f, 0.08f);
+  Cloud map(4000);
+  for (auto& p : map) p = Vector3f(coordinate(rng), coordinate(rng), coordinate(rng));
+  Cloud gt;
+  std::vector<uint8_t> dynamic;
+  for (int k = 0; k < 3000; ++k) {
+    const Vector3f& near = map[static_cast<std::size_t>(k) % map.size()];
+    gt.push_back(k % 3 == 0   ? Vector3f(coordinate(rng), coordinate(rng), coordinate(rng))
+                 : k % 3 == 1 ? near + Vector3f(step(rng), step(rng), step(rng))
+                              : near + Vector3f(0.1f, 0.f, 0.f));  // at the threshold or just past
+    dynamic.push_back(k % 2);
+  }
+  const float r = 0.1f;
+  int64_t static_kept = 0, dynamic_removed = 0, kept_total = 0;
+  for (std::size_t i = 0; i < gt.size(); ++i) {
+    bool kept = false;
+    for (const auto& q : map) kept = kept || (q - gt[i]).squaredNorm() <= r * r;
+    kept_total += kept;
+    if (dynamic[i])
+      dynamic_removed += !kept;
+    else
+      static_kept += kept;
+  }
+  ASSERT_GT(kept_total, 1000);  // both outcomes well represented
+  ASSERT_LT(kept_total, 2500);
+  unilips::eval::MapScores s;
+  unilips::eval::DynamicMapScorer(map, r).add(gt, dynamic, s);
+  EXPECT_EQ(s.static_kept, static_kept);
+  EXPECT_EQ(s.dynamic_removed, dynamic_removed);
 }
 
 TEST(EvaluateDynamicMap, ExtremeMaps) {

@@ -29,7 +29,10 @@ one() {  # one NAME BIN CORE: a whole run pinned to CORE, its line appended to r
   local name=$1 bin=$2 core=$3 out=$work/run_$1
   rm -rf "$out"
   taskset -c "$core" /usr/bin/time -f "%e %U %S %M" "$bin" run --input "$drive" --out "$out" \
-    --config "$config" > "$work/$name.stdout" 2> "$work/$name.time"
+    --config "$config" > "$work/$name.stdout" 2> "$work/$name.time" || {
+    echo "bench/pair.sh: run $name ($bin) failed; its output: $work/$name.time" >&2
+    return 1
+  }
   python3 - "$name" "$core" "$out" "$work" <<'PY'
 import json, sys
 name, core, out, work = sys.argv[1:]

@@ -5,7 +5,8 @@
 # time and the peak resident memory.
 #   bench/end_to_end.sh [FRAMES] [DRIVE] [extra `unilips run` options...]
 # The dense scans are not written (densify.write_scans: false, 12 MB per frame of disk traffic);
-# pass a --config to change that. Ground-truth scoring is part of each stage's time.
+# pass a --config to change that. Ground-truth scoring is part of the wall time, not always of
+# the stage it scores (the static map's SA / DA, about 3.5 s of 1000 frames, follows its timer).
 # REPEAT=N runs it N times in a row (default 1) and prints each run's wall time, frames/s and peak,
 # then the median and range (this machine's speed drifts by 20-30 % from minute to minute); the
 # stage table is the last run's.

@@ -54,8 +54,8 @@ void DynamicMapScorer::add(const std::vector<Eigen::Vector3f>& gt_points,
   MapScores part;
   for (size_t i = 0; i < gt_points.size(); ++i) {
     // Any point within min_dis_m will do: the count stops at the first (p's own cell first),
-    // where nearest() goes on looking for the closest (130 against 180 ns a query on the
-    // 1000-frame drive's static map).
+    // where nearest() goes on looking for the closest (117-130 against 175-182 ns a query on
+    // the 1000-frame drive's static map).
     const bool kept = index.countWithin(gt_points[i], impl_->max_dist_m, 1) > 0;
     if (gt_dynamic[i] != 0) {
       ++part.dynamic_total;

@@ -9,8 +9,7 @@ unilips_module(densify
 set_source_files_properties(spherical_bins.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-trapping-math")
 # No result changes; lets projectDepth's float pre-test vectorise (see the file).
-set_source_files_properties(depth_map.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-trapping-math")
+set_source_files_properties(depth_map.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 # No result changes; lets detail::toSensor's loop vectorise (see the file).
 set_source_files_properties(sensor_lanes.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-trapping-math")

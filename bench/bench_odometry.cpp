@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "unilips/core/se3.hpp"
 #include "unilips/core/voxel_hash_map.hpp"
 #include "unilips/io/sequence.hpp"
 #include "unilips/odometry/deskew.hpp"
@@ -82,6 +83,17 @@ static void BM_Deskew(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(odometry::deskew(cloud, delta, 0.1, 0.05));
 }
 BENCHMARK(BM_Deskew)->Unit(benchmark::kMillisecond);
+
+// The same scan while the sensor turns (0.05 rad and 1 m a sweep, a city corner at 10 m/s).
+static void BM_DeskewTurning(benchmark::State& state) {
+  const auto seq = io::openSequence(kDrive);
+  const core::PointCloud cloud = seq->scan(5);
+  core::Vector6d xi;
+  xi << 1.0, 0.0, 0.0, 0.0, 0.0, 0.05;
+  const Eigen::Isometry3d delta = core::expSE3(xi);
+  for (auto _ : state) benchmark::DoNotOptimize(odometry::deskew(cloud, delta, 0.1, 0.05));
+}
+BENCHMARK(BM_DeskewTurning)->Unit(benchmark::kMillisecond);
 
 static void BM_VoxelDownsample(benchmark::State& state) {
   const auto seq = io::openSequence(kDrive);

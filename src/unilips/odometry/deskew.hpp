@@ -10,7 +10,10 @@
 namespace unilips::odometry {
 
 // delta: the sensor's motion over one sweep period (pose at t + period in the frame at t).
-// Points at time t_i (s since sweep start) are mapped by exp(((t_i - t_ref) / period) log(delta)).
+// Points at time t_i (s since sweep start) are mapped by exp(((t_i - t_ref) / period) log(delta)),
+// evaluated once per sweep at samples close enough that interpolating between them is off by
+// under 5e-9 of the range plus 0.1 um (every point with a time of its own costs no exponential);
+// times spread over more than four sweeps get the exponential per point.
 // Returns the points in the sensor frame at t_ref; a cloud without times is returned as is.
 std::vector<Eigen::Vector3f> deskew(const core::PointCloud& cloud, const Eigen::Isometry3d& delta,
                                     double period_s, double t_ref_s);

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <random>
@@ -116,6 +118,55 @@ TEST(Writers, PlyRoundTripAndFieldChecks) {
   PlyField both{"x2", std::vector<float>(n, 1.0f), std::vector<uint32_t>(n, 1)};
   EXPECT_THROW(writePly(tmp / "bad.ply", xyz, {both}), std::invalid_argument);
   EXPECT_FALSE(fs::exists(tmp / "bad.ply"));
+}
+
+// Rows filled one at a time (here every third point, its label converted on the way) give the
+// file that writePly gives for the same points copied into columns, byte for byte.
+TEST(Writers, PlyRowsEqualThePlyOfTheSameColumns) {
+  TempDir tmp;
+  const int n = 100000;  // more than one block of the writer (2^15 vertices)
+  std::vector<Eigen::Vector3f> all;
+  std::vector<uint16_t> labels16;
+  std::vector<float> probability;
+  for (int i = 0; i < n; ++i) {
+    all.emplace_back(0.5f * i, -0.25f * i, 0.001f * i);
+    labels16.push_back(static_cast<uint16_t>(i * 7919u));
+    probability.push_back(float(i % 1000) / 999.f);
+  }
+  std::vector<Eigen::Vector3f> xyz;
+  PlyField label{"label", {}, {}}, prob{"static_probability", {}, {}};
+  for (int i = 0; i < n; i += 3) {
+    xyz.push_back(all[i]);
+    label.u32.push_back(labels16[i]);
+    prob.f32.push_back(probability[i]);
+  }
+  writePly(tmp / "columns.ply", xyz, {label, prob});
+  std::vector<std::size_t> asked;
+  writePlyRows(tmp / "rows.ply", xyz.size(), {{"label", false}, {"static_probability", true}},
+               [&](std::size_t i, uint32_t* v) {
+                 asked.push_back(i);
+                 const std::size_t k = 3 * i;
+                 std::memcpy(v, all[k].data(), 12);
+                 v[3] = labels16[k];
+                 std::memcpy(v + 4, &probability[k], 4);
+               });
+  ASSERT_EQ(asked.size(), xyz.size());
+  for (std::size_t i = 0; i < asked.size(); ++i) ASSERT_EQ(asked[i], i);  // in order, once each
+  const auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes(tmp / "rows.ply"), bytes(tmp / "columns.ply"));
+
+  EXPECT_THROW(
+      writePlyRows(tmp / "bad.ply", 3, {{"two words", true}}, [](std::size_t, uint32_t*) {}),
+      std::invalid_argument);
+  EXPECT_THROW(writePlyRows(tmp / "bad.ply", 3, {},
+                            [](std::size_t i, uint32_t*) {
+                              if (i == 2) throw std::runtime_error("row failed");
+                            }),
+               std::runtime_error);
+  EXPECT_FALSE(fs::exists(tmp / "bad.ply"));  // nothing left looking complete
 }
 
 TEST(Writers, DepthPngQuantisesTo1Over256) {

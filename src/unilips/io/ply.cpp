@@ -21,44 +21,51 @@ const PlyField* PlyData::field(const std::string& name) const {
   return nullptr;
 }
 
-void writePly(const fs::path& path, const std::vector<Eigen::Vector3f>& xyz,
-              const std::vector<PlyField>& fields) {
-  const std::size_t n = xyz.size();
+void writePlyRows(const fs::path& path, std::size_t n, const std::vector<PlyProperty>& properties,
+                  const std::function<void(std::size_t, uint32_t*)>& row) {
   std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) +
                        "\nproperty float x\nproperty float y\nproperty float z\n";
-  for (const PlyField& f : fields) {
-    const auto bad = [&](const std::string& why) {
-      throw std::invalid_argument(path.string() + ": PLY field \"" + f.name + "\" " + why);
-    };
-    if (f.name.empty() || f.name.find_first_of(" \t\r\n") != std::string::npos) bad("bad name");
-    if (!f.f32.empty() && !f.u32.empty()) bad("has both float and uint values");
-    if (f.size() != n) {
-      bad("has " + std::to_string(f.size()) + " values for " + std::to_string(n) + " points");
-    }
-    header += std::string("property ") + (f.isFloat() ? "float " : "uint ") + f.name + "\n";
+  for (const PlyProperty& p : properties) {
+    if (p.name.empty() || p.name.find_first_of(" \t\r\n") != std::string::npos)
+      throw std::invalid_argument(path.string() + ": PLY field \"" + p.name + "\" bad name");
+    header += std::string("property ") + (p.is_float ? "float " : "uint ") + p.name + "\n";
   }
   header += "end_header\n";
   // Written a block of vertices at a time: a map of millions of points is not assembled in
   // memory a second time (8 M points with one field: 131 MB).
-  const std::size_t stride = 4 * (3 + fields.size());
+  const std::size_t words = 3 + properties.size();
   constexpr std::size_t kBlock = std::size_t{1} << 15;  // vertices per write
   AtomicFileWriter out(path);
   out.write(header.data(), header.size());
-  std::vector<char> block(std::min(n, kBlock) * stride);
+  std::vector<uint32_t> block(std::min(n, kBlock) * words);
   for (std::size_t first = 0; first < n; first += kBlock) {
     const std::size_t last = std::min(n, first + kBlock);
-    char* dst = block.data();
-    for (std::size_t i = first; i < last; ++i) {
-      std::memcpy(dst, xyz[i].data(), 12);
-      dst += 12;
-      for (const PlyField& f : fields) {
-        std::memcpy(dst, f.isFloat() ? static_cast<const void*>(&f.f32[i]) : &f.u32[i], 4);
-        dst += 4;
-      }
-    }
-    out.write(block.data(), (last - first) * stride);
+    for (std::size_t i = first; i < last; ++i) row(i, block.data() + (i - first) * words);
+    out.write(reinterpret_cast<const char*>(block.data()), (last - first) * words * 4);
   }
   out.commit();
+}
+
+void writePly(const fs::path& path, const std::vector<Eigen::Vector3f>& xyz,
+              const std::vector<PlyField>& fields) {
+  const std::size_t n = xyz.size();
+  std::vector<PlyProperty> properties;
+  for (const PlyField& f : fields) {
+    const auto bad = [&](const std::string& why) {
+      throw std::invalid_argument(path.string() + ": PLY field \"" + f.name + "\" " + why);
+    };
+    if (!f.f32.empty() && !f.u32.empty()) bad("has both float and uint values");
+    if (f.size() != n) {
+      bad("has " + std::to_string(f.size()) + " values for " + std::to_string(n) + " points");
+    }
+    properties.push_back({f.name, f.isFloat()});
+  }
+  writePlyRows(path, n, properties, [&](std::size_t i, uint32_t* values) {
+    std::memcpy(values, xyz[i].data(), 12);
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      values[3 + k] =
+          fields[k].isFloat() ? std::bit_cast<uint32_t>(fields[k].f32[i]) : fields[k].u32[i];
+  });
 }
 
 PlyData readPly(const fs::path& path) {

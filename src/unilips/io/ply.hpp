@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,21 @@ struct PlyData {
 // (only allowed when xyz is empty), or a length other than xyz.size(). Atomic.
 void writePly(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& xyz,
               const std::vector<PlyField>& fields = {});
+
+// A per-point property after x y z in writePlyRows: its name (no spaces) and type.
+struct PlyProperty {
+  std::string name;
+  bool is_float = false;  // float32, else uint32
+};
+
+// The same format, n vertices filled one at a time, for a writer that selects or converts its
+// points as it goes instead of copying them into columns first: row(i, values) writes vertex
+// i's x, y, z and then one value per property (the float bits or the uint32) into values[0,
+// 3 + properties.size()); it is called for i = 0 .. n - 1 in order. Throws
+// std::invalid_argument on a bad property name, and what row throws. Atomic.
+void writePlyRows(const std::filesystem::path& path, std::size_t n,
+                  const std::vector<PlyProperty>& properties,
+                  const std::function<void(std::size_t, uint32_t* values)>& row);
 
 // Throws InputError on anything outside the written subset (ascii, lists, other types, faces,
 // x y z not first) and on truncated data.

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
+#include <stdexcept>
 
 #include "unilips/core/labels.hpp"
 #include "unilips/io/boxes_file.hpp"
@@ -31,8 +34,16 @@ void writeLidarOutputs(const fs::path& dir, const io::Sequence& seq, const Lidar
 
 void writeMappingOutputs(const fs::path& dir, const MappingStageResult& r) {
   io::writeKittiPoses(dir / "poses" / "refined.txt", r.refined.T_world_scan);
-  io::writePly(dir / "map" / "static.ply", r.map.points,
-               {io::PlyField{"observations", {}, r.map.observations}});
+  // Written from the map's own arrays (a PlyField would copy the counts: 33 MB at 8 M points).
+  const auto& points = r.map.points;
+  const auto& observations = r.map.observations;
+  if (observations.size() != points.size())
+    throw std::logic_error("writeMappingOutputs: one observation count per map point expected");
+  io::writePlyRows(dir / "map" / "static.ply", points.size(), {{"observations", false}},
+                   [&](std::size_t i, uint32_t* v) {
+                     std::memcpy(v, points[i].data(), 12);
+                     v[3] = observations[i];
+                   });
 }
 
 void writeImageOutputs(const fs::path& dir, const io::Sequence& seq, const ImageStageResult& r) {
@@ -54,20 +65,26 @@ void writeFusionOutputs(const fs::path& dir, const io::Sequence& seq, const mapp
     }
     io::writeLabels(dir / "mos" / name, mosWords(f.moving.get(i)));
   }
-  std::vector<Eigen::Vector3f> xyz;
-  io::PlyField label{"label", {}, {}}, probability{"static_probability", {}, {}};
+  // M_refined written straight from M's arrays, point by point: copies of its points, labels and
+  // probabilities (159 MB at 8 M points) would sit in memory beside the boxes stage, which runs
+  // while this writes.
   const auto refined = static_cast<std::size_t>(
       std::count_if(f.in_refined.begin(), f.in_refined.end(), [](uint8_t k) { return k != 0; }));
-  xyz.reserve(refined), label.u32.reserve(refined), probability.f32.reserve(refined);
-  for (std::size_t m = 0; m < map.points.size(); ++m) {
-    if (!f.in_refined[m]) continue;
-    xyz.push_back(map.points[m]);
-    label.u32.push_back(f.map_labels[m]);
-    probability.f32.push_back(f.static_probability[m]);
-  }
-  io::writePly(
-      dir / "map" / "refined.ply", xyz,
-      xyz.empty() ? std::vector<io::PlyField>{} : std::vector<io::PlyField>{label, probability});
+  if (f.in_refined.size() != map.points.size() || f.map_labels.size() != map.points.size() ||
+      f.static_probability.size() != map.points.size())
+    throw std::logic_error("writeFusionOutputs: one flag, label and probability per map point");
+  std::size_t m = 0;  // the map point of the next vertex
+  io::writePlyRows(
+      dir / "map" / "refined.ply", refined,
+      refined == 0 ? std::vector<io::PlyProperty>{}
+                   : std::vector<io::PlyProperty>{{"label", false}, {"static_probability", true}},
+      [&](std::size_t, uint32_t* v) {
+        while (!f.in_refined[m]) ++m;
+        std::memcpy(v, map.points[m].data(), 12);
+        v[3] = f.map_labels[m];
+        v[4] = std::bit_cast<uint32_t>(f.static_probability[m]);
+        ++m;
+      });
 }
 
 void writeBoxesOutputs(const fs::path& dir, const io::Sequence& seq, const BoxesStageResult& b) {

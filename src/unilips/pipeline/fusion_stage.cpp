@@ -78,7 +78,8 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   FusionStageResult r;
   const std::size_t n = scans.size();
   r.has_semantics = image.ran;
-  // M's index, freed before the refined map is scored (the scorer builds its own).
+  // M's index, freed during Algorithm 1 and before the refined map is scored (both build their
+  // own). `index` stays bound to it: a rebuild takes the same storage.
   std::optional<fusion::MapIndex> map_index(std::in_place, map.points);
   const fusion::MapIndex& index = *map_index;
   constexpr std::size_t kInFlight = 4;  // frames at once (frame_stream.hpp)
@@ -145,11 +146,18 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     // of its own, cells of the propagation radius: faster than reading the neighbours through
     // M's index (whose 0.3 m cells hold several of the walk's, whose neighbours then need sorting
     // into the walk's order), and its index is freed before the IWU state is allocated.
+    // M's index is not read until f_IWU: it makes way for the walk's (220 + 155 MB at 8 M map
+    // points; together they were the run's highest peak) and is built again after, the build
+    // counted in the propagation's time.
     t0 = Clock::now();
-    if (r.has_semantics && config.accumulate && config.propagate)
+    if (r.has_semantics && config.accumulate && config.propagate) {
+      map_index.reset();
+      releaseFreedMemory();
       r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
+      releaseFreedMemory();  // the walk's index
+      map_index.emplace(map.points);
+    }
     r.propagate_s = secondsSince(t0);
-    releaseFreedMemory();  // the walk's index
 
     t0 = Clock::now();
     iwu.emplace(map.points, index, std::move(confidences), config.iwu);

@@ -105,6 +105,7 @@ std::vector<Eigen::Vector3f> deskew(const core::PointCloud& cloud, const Eigen::
   });
   return out;
 }
+
 bool gyroRotation(const std::vector<core::ImuSample>& imu, double t_start_s, double period_s,
                   const Eigen::Matrix3d& R_lidar_imu, Eigen::Matrix3d& R_delta) {
   const double t_end = t_start_s + period_s;

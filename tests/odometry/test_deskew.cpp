@@ -38,7 +38,7 @@ Eigen::Vector3d exactDeskew(const core::PointCloud& cloud, std::size_t i,
   return core::expSE3(s * log_delta) * cloud.xyz[i].cast<double>();
 }
 
-// A KITTI-like sweep: 64 rings of points at `range_m`, every point with a time of its own
+// A KITTI-like sweep: 64 rings of points at 0.5-1 x `range_m`, every point with a time of its own
 // (from its azimuth), over several parallel chunks.
 core::PointCloud sweep(double range_m, double period) {
   core::PointCloud cloud;

@@ -146,7 +146,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     // of its own, cells of the propagation radius: faster than reading the neighbours through
     // M's index (whose 0.3 m cells hold several of the walk's, whose neighbours then need sorting
     // into the walk's order), and its index is freed before the IWU state is allocated.
-    // M's index is not read until f_IWU: it makes way for the walk's (220 + 155 MB at 8 M map
+    // M's index is not read until f_IWU: it makes way for the walk's (220 + 180 MB at 8 M map
     // points; together they were the run's highest peak) and is built again after, the build
     // counted in the propagation's time.
     t0 = Clock::now();

@@ -80,7 +80,13 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   r.has_semantics = image.ran;
   // M's index, freed during Algorithm 1 and before the refined map is scored (both build their
   // own). `index` stays bound to it: a rebuild takes the same storage.
-  std::optional<fusion::MapIndex> map_index(std::in_place, map.points);
+  // Its cells are 0.5 m: most of its queries are the matching's, within 1 m (the IWU's
+  // else-branch). Over the 1000-frame drive's 8.2 M map points (every 20th scan's points as the
+  // queries, one thread) they took about 12 % less time than with 0.3 m cells, and queries
+  // within 0.15 and 0.2 m (the per-scan outputs') slightly less too; the index holds 162 MB
+  // instead of 214 (632 k cells instead of 1.46 M). Every query is exact whatever the cell.
+  constexpr float kMapCellM = 0.5f;
+  std::optional<fusion::MapIndex> map_index(std::in_place, map.points, kMapCellM);
   const fusion::MapIndex& index = *map_index;
   constexpr std::size_t kInFlight = 4;  // frames at once (frame_stream.hpp)
   // perFrame(i) for every frame, in parallel; afterFrame(i) then, in frame order.
@@ -144,18 +150,18 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
     // Algorithm 1 over the map, before f_IWU (which reads the counts' confidences, not the
     // labels; nothing before the short-lived rules reads the propagated labels). It walks a grid
     // of its own, cells of the propagation radius: faster than reading the neighbours through
-    // M's index (whose 0.3 m cells hold several of the walk's, whose neighbours then need sorting
+    // M's index (whose cells hold several of the walk's, whose neighbours then need sorting
     // into the walk's order), and its index is freed before the IWU state is allocated.
-    // M's index is not read until f_IWU: it makes way for the walk's (220 + 180 MB at 8 M map
-    // points; together they were the run's highest peak) and is built again after, the build
-    // counted in the propagation's time.
+    // M's index is not read until f_IWU: it makes way for the walk's (162 and 180 MB at 8 M map
+    // points; together they would hold the run's highest peak) and is built again after, the
+    // build counted in the propagation's time.
     t0 = Clock::now();
     if (r.has_semantics && config.accumulate && config.propagate) {
       map_index.reset();
       releaseFreedMemory();
       r.map_labels = fusion::propagate(map.points, r.map_labels, config.propagation);
       releaseFreedMemory();  // the walk's index
-      map_index.emplace(map.points);
+      map_index.emplace(map.points, kMapCellM);
     }
     r.propagate_s = secondsSince(t0);
 

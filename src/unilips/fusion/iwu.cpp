@@ -24,12 +24,12 @@ double rStar(const Eigen::Vector3f& p_sensor, double r_max) {
   return r > r_max ? r_max / r : 1.0;
 }
 
-constexpr uint64_t kNoRepresentative = ~uint64_t{0};
+constexpr uint32_t kNoRepresentative = ~uint32_t{0};
 
 // Representative order per map point and scan -- in-branch first, then the nearer scan point,
 // then the smaller scan index -- as one integer: bit 63 out-of-branch, bits 62..32 the squared
 // distance's bits (a non-negative float's bits order as its value and fit in 31 bits), bits
-// 31..0 the scan index. Never equal to kNoRepresentative.
+// 31..0 the scan index.
 uint64_t representativeKey(bool in, float d2, std::size_t j) {
   return (uint64_t{!in} << 63) | (uint64_t{std::bit_cast<uint32_t>(d2)} << 32) |
          static_cast<uint32_t>(j);
@@ -116,27 +116,32 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
   // The map points this scan updates; rep_ holds each one's representative key meanwhile.
   std::vector<std::size_t> touched;
   if (config_.one_update_per_map_point_per_scan) {
-    // Each scan point offers its key to its map point; the smallest key wins whatever the
-    // threads' order, so the updates equal those of a pass in scan-point order.
+    // Each scan point offers itself to its map point; the smallest key wins whatever the
+    // threads' order, so the updates equal those of a pass in scan-point order. rep_ holds the
+    // scan point, its key is found again from the matches (4 bytes a map point, not 8).
+    const auto keyOf = [&](uint32_t j) {
+      const float d2 = matches.match[j].distance_sq;
+      return representativeKey(d2 <= corr2, d2, j);
+    };
     tbb::enumerable_thread_specific<std::vector<std::size_t>> firsts;
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan.size(), 4096),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          auto& mine = firsts.local();
-                          for (std::size_t j = r.begin(); j != r.end(); ++j) {
-                            const int m = matches.within(j, search);
-                            if (m < 0) continue;
-                            const float d2 = matches.match[j].distance_sq;
-                            const uint64_t key = representativeKey(d2 <= corr2, d2, j);
-                            std::atomic_ref<uint64_t> slot(rep_[static_cast<std::size_t>(m)]);
-                            uint64_t old = slot.load(std::memory_order_relaxed);
-                            while (key < old && !slot.compare_exchange_weak(
-                                                    old, key, std::memory_order_relaxed)) {
-                            }
-                            if (old == kNoRepresentative)
-                              mine.push_back(static_cast<std::size_t>(m));
-                          }
-                        });
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, scan.size(), 4096),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            auto& mine = firsts.local();
+            for (std::size_t j = r.begin(); j != r.end(); ++j) {
+              const int m = matches.within(j, search);
+              if (m < 0) continue;
+              const auto self = static_cast<uint32_t>(j);
+              const uint64_t key = keyOf(self);
+              std::atomic_ref<uint32_t> slot(rep_[static_cast<std::size_t>(m)]);
+              uint32_t old = slot.load(std::memory_order_relaxed);
+              while ((old == kNoRepresentative || key < keyOf(old)) &&
+                     !slot.compare_exchange_weak(old, self, std::memory_order_relaxed)) {
+              }
+              if (old == kNoRepresentative) mine.push_back(static_cast<std::size_t>(m));
+            }
+          });
     });
     for (auto& part : firsts) touched.insert(touched.end(), part.begin(), part.end());
     const std::size_t updated_in = arena.execute([&] {
@@ -145,8 +150,8 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
           [&](const tbb::blocked_range<std::size_t>& r, std::size_t in) {
             for (std::size_t k = r.begin(); k != r.end(); ++k) {
               const std::size_t i = touched[k];
-              const bool is_in = (rep_[i] >> 63) == 0;
-              update(i, is_in, rStar(scan[rep_[i] & 0xffffffffu], config_.r_max_m));
+              const bool is_in = matches.match[rep_[i]].distance_sq <= corr2;
+              update(i, is_in, rStar(scan[rep_[i]], config_.r_max_m));
               in += is_in;
             }
             return in;

@@ -111,9 +111,9 @@ class StaticProbability {
   const MapIndex& index_;
   IwuConfig config_;
   std::vector<float> p_, c_;
-  // Per map point: the key of its representative scan point in the scan being added (iwu.cpp),
-  // all ones = none.
-  std::vector<uint64_t> rep_;
+  // Per map point: its representative scan point in the scan being added (iwu.cpp), all ones =
+  // none.
+  std::vector<uint32_t> rep_;
   Stats stats_;
 };
 

@@ -113,7 +113,7 @@ void StaticProbability::addScan(const std::vector<Eigen::Vector3f>& scan,
   const auto corr = static_cast<float>(config_.correspondence_m);
   const float corr2 = corr * corr;
   tbb::task_arena arena(config_.num_threads > 0 ? config_.num_threads : tbb::task_arena::automatic);
-  // The map points this scan updates; rep_ holds each one's representative key meanwhile.
+  // The map points this scan updates; rep_ holds each one's representative scan point meanwhile.
   std::vector<std::size_t> touched;
   if (config_.one_update_per_map_point_per_scan) {
     // Each scan point offers itself to its map point; the smallest key wins whatever the

@@ -75,10 +75,11 @@ class FullVoxelCells {
 
 // The voxels of one static map tile (256 x 256 columns of the x-y plane) in 8-byte slots: the
 // voxel's column in the tile (x and y mod 256) and its height relative to the first voxel
-// added (16 bits) in the low half, its cell in the high half. At 3.6 M open voxels the 16-byte
-// slots of full coordinates held about 150 MB. A voxel outside the first voxel's tile, or more
-// than 32 k voxels above or below it (3.2 km at 0.1 m), goes to a FullVoxelCells made when
-// first needed: any voxel is accepted, and the answers are those of one table.
+// added (16 bits) in the low half, its cell in the high half (the 16-byte slots of full
+// coordinates took the static map stage of the 1000-frame drive to 599 MB, these to 516). A
+// voxel outside the first voxel's tile, or more than 32 k voxels above or below it (3.2 km at
+// 0.1 m), goes to a FullVoxelCells made when first needed: any voxel is accepted, and the
+// answers are those of one table.
 class VoxelCells {
  public:
   static constexpr uint32_t kFree = ~uint32_t{0};

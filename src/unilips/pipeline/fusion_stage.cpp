@@ -82,7 +82,7 @@ FusionStageResult runFusion(const io::Sequence& seq, const core::ScanSource& sca
   // own). `index` stays bound to it: a rebuild takes the same storage.
   // Its cells are 0.5 m: most of its queries are the matching's, within 1 m (the IWU's
   // else-branch). Over the 1000-frame drive's 8.2 M map points (every 20th scan's points as the
-  // queries, one thread) they took about 12 % less time than with 0.3 m cells, and queries
+  // queries, one thread) they took about 15 % less time than with 0.3 m cells, and queries
   // within 0.15 and 0.2 m (the per-scan outputs') slightly less too; the index holds 162 MB
   // instead of 214 (632 k cells instead of 1.46 M). Every query is exact whatever the cell.
   constexpr float kMapCellM = 0.5f;
